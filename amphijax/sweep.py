@@ -8,10 +8,12 @@ its neighbours.
 
 How the work is cut, and why results do not depend on it
 --------------------------------------------------------
-XLA compiles a vmapped takeoff differently for different batch widths (fusion decides where
-multiply-adds contract and how small reductions are ordered), so a plain ``jit(vmap)`` over the
-whole batch gives results that differ in the last bits with the batch size, and an SPMD program
-partitioned over two devices differs from the one-device program in the same way. ``sweep``
+A plain ``jit(vmap)`` over the whole batch gives results that differ in the last bits with the
+batch size, and an SPMD program partitioned over two devices differs from the one-device
+program, for two reasons: XLA compiles different programs differently (fusion decides where
+multiply-adds contract into FMAs: with ``--xla_cpu_max_isa=AVX``, no FMA, that part goes away),
+and under vmap diffrax's event root find iterates until every element of the batch has
+converged, so an element's refined event time depends on its companions. ``sweep``
 therefore compiles one program of a fixed width, ``lanes`` takeoffs, and feeds the batch
 through it in *blocks* of ``lanes`` elements (the last block padded with copies of the last
 element, dropped afterwards). Each block is one call of that ``jit(vmap)``. Blocks are dispatched
@@ -19,13 +21,14 @@ a *chunk* at a time (``chunk_size`` elements in flight bound the memory; the pro
 them) and spread over the devices:
 
 * ``placement="devices"`` (default): blocks are dealt round-robin to the devices, each running
-  the same compiled program (data parallel, like ``pmap``). Element *i* is then the same to the
-  last bit whatever the batch size, the chunk size, the number of devices or of processes.
+  the same compiled program (data parallel, like ``pmap``). A block holds the same elements
+  whatever the batch is cut into, so element *i* is the same to the last bit whatever the chunk
+  size, the number of devices or of processes, and whatever N beyond i's own block.
 * ``placement="mesh"``: ``lanes × devices`` elements per call of one SPMD program, the batch
   sharded with a NamedSharding over a one-dimensional ``("batch",)`` mesh with
   ``AxisType.Auto`` (diffrax's event handling does not partition under an Explicit mesh or
   ``shard_map``). Independent of batch and chunk size, but not bit-identical to the one-device
-  run (measured: about 1e-10 relative in liftoff distance).
+  run (measured: a few 1e-10 relative in liftoff distance).
 
 For a fixed ``lanes``, dtype and :class:`SolverOptions` the "devices" result is reproducible
 bit for bit (tests/test_sweep.py, float64); ``lanes`` itself changes the last bits.
@@ -53,13 +56,17 @@ _sim = importlib.import_module("amphijax.simulate")  # the package attribute is 
 SolverOptions = _sim.SolverOptions
 STATUS = _sim.STATUS
 
-#: Options for large sweeps: histories off, rtol 1e-3. Against the float64 default (rtol 1e-7)
-#: liftoff distances of noisy takeoffs agree within 3e-4 relative (benchmarks/throughput.py
-#: measures it), far inside the spread the noise itself causes (about 2 %).
+#: Options for large sweeps: histories off, rtol 1e-3 (porpoising is still detected: it is an
+#: event of the solve). Against rtol 1e-7, on 128 noisy takeoffs (dvarv 0.05) the liftoff
+#: distance differs by 2e-4 (median) and 8e-4 (90th percentile) relative; a few samples with a
+#: grazing first water exit move by up to 5 % (the exit shifts to the next bounce), and the mean
+#: moves by 1e-5, far inside the 2.6 % spread the noise itself causes. Noise-free takeoffs agree
+#: with SciPy at 1e-10 within 5e-4 (benchmarks/peer_scipy.py).
 SWEEP_OPTIONS = SolverOptions(rtol=1e-3, atol=1e-5, history_dt=0.0)
 
-#: Takeoffs compiled side by side per device. 64 is past the point where wider batches stop
-#: paying on a CPU core, and small enough that one slow element holds few others back.
+#: Takeoffs compiled side by side per call. Wider blocks gain little per takeoff on a CPU (1024
+#: was about 15 % faster than 64 in one measurement) and make every element of a block wait for
+#: its slowest one (a failed takeoff runs to the end time).
 DEFAULT_LANES = 64
 
 #: Elements dispatched before the host collects them (bounds memory, paces the progress bar).

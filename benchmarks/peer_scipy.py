@@ -38,7 +38,6 @@ jax.config.update("jax_num_cpu_devices", int(os.environ.get("AMPHIJAX_BENCH_DEVI
 if os.environ.get("JAX_COMPILATION_CACHE_DIR"):
     jax.config.update("jax_compilation_cache_dir", os.environ["JAX_COMPILATION_CACHE_DIR"])
 
-import equinox as eqx  # noqa: E402
 import jax.numpy as jnp  # noqa: E402
 import numpy as np  # noqa: E402
 from scipy.integrate import solve_ivp  # noqa: E402
@@ -50,7 +49,7 @@ import importlib  # noqa: E402
 import amphijax  # noqa: E402
 from amphijax.constants import G, NU_WATER, RHO_AIR, RHO_WATER  # noqa: E402
 from amphijax.hydro.forces import WAVE_FROUDE  # noqa: E402
-from amphijax.sweep import SWEEP_OPTIONS, sample_keys, sweep  # noqa: E402
+from amphijax.sweep import DEFAULT_LANES, SWEEP_OPTIONS, sample_keys, sweep  # noqa: E402
 
 _sim = importlib.import_module("amphijax.simulate")
 _dyn = importlib.import_module("amphijax.dynamics")
@@ -519,11 +518,12 @@ def main(quick=False):
     # as the SciPy runs get it) and noisy (the first samples of seed 0, the throughput setting)
     n_timing = 256 if quick else BATCH_FOR_TIMING
     grid = v0[None, 1:2] * np.linspace(0.8, 1.2, n_timing)[:, None]
-    sweep(base, design=["pitch_gain"], values=grid[:64], options=SWEEP_OPTIONS)  # compile
+    warm = DEFAULT_LANES * len(jax.devices())  # one block per device: every device compiles
+    sweep(base, design=["pitch_gain"], values=grid[:warm], options=SWEEP_OPTIONS)
     t0 = time.perf_counter()
     sweep(base, design=["pitch_gain"], values=grid, options=SWEEP_OPTIONS)
     amphijax_clean = (time.perf_counter() - t0) / n_timing
-    sweep(noisy_ac, keys=keys[:64], options=SWEEP_OPTIONS)  # compile
+    sweep(noisy_ac, keys=keys[:warm], options=SWEEP_OPTIONS)
     t0 = time.perf_counter()
     r_noisy = sweep(noisy_ac, keys=keys[:n_timing], options=SWEEP_OPTIONS)
     amphijax_noisy = (time.perf_counter() - t0) / n_timing

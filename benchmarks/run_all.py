@@ -6,7 +6,9 @@ compile_seconds (throughput.py); speedup_vs_scipy, liftoff_distance_rel_diff_vs_
 (peer_scipy.py); grad_cost_ratio (grad_cost.py), plus where each came from and the acceptance
 thresholds of issue 5 with pass/fail.
 
-``--quick`` runs reduced versions (small batches, fewer peer cases) to check the plumbing.
+``--quick`` runs reduced versions (small batches, fewer peer cases) to check the plumbing;
+``--reuse throughput,peer_scipy`` keeps those benchmarks' existing JSON instead of re-running
+them (to finish a summary after one benchmark was interrupted).
 """
 
 import json
@@ -24,11 +26,20 @@ BENCHMARKS = ("throughput", "peer_scipy", "grad_cost")
 
 def main(argv=()):
     quick = "--quick" in argv
+    reuse = set()
+    if "--reuse" in argv:
+        reuse = set(argv[list(argv).index("--reuse") + 1].split(","))
+        unknown = reuse - set(BENCHMARKS)
+        if unknown:
+            raise SystemExit(f"error: --reuse: unknown benchmark(s) {sorted(unknown)}; known: {', '.join(BENCHMARKS)}")
     env = dict(os.environ)
     env.setdefault("EQX_ON_ERROR", "nan")
     env.setdefault("AMPHIJAX_BENCH_DEVICES", "2")
     timings = {}
     for name in BENCHMARKS:
+        if name in reuse:
+            print(f"\n=== {name}: reusing {RESULTS / (name + '.json')} ===", flush=True)
+            continue
         args = [sys.executable, str(HERE / f"{name}.py")] + (["--quick"] if quick and name != "grad_cost" else [])
         print(f"\n=== {name} ===", flush=True)
         t = time.perf_counter()
@@ -49,7 +60,7 @@ def main(argv=()):
             "devices": tp["results"][tp["headline_dtype"]]["devices"],
             "seconds_for_10000_measured_batch": tp["results"][tp["headline_dtype"]]["rows"][-1]["batch"],
             "speedup_vs_scipy_noise_free": peer.get("speedup_vs_scipy_noise_free"),
-            "quick": quick, "benchmark_wall_seconds": timings,
+            "quick": quick, "reused": sorted(reuse), "benchmark_wall_seconds": timings,
             "cpu_count": os.cpu_count(), "machine": platform.machine(),
             "load_average_at_end": os.getloadavg(),
         },

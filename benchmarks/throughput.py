@@ -49,7 +49,6 @@ def worker(dtype, batches, processes=1, process_id=0, coordinator=None):
         os.sched_setaffinity(0, cores)
     else:
         jax.config.update("jax_num_cpu_devices", int(os.environ.get("AMPHIJAX_BENCH_DEVICES", "2")))
-    import numpy as np
 
     import amphijax
     from amphijax.montecarlo import with_dvarv

@@ -75,7 +75,8 @@ def test_sample_keys_independent_of_batching():
 
 def test_failures_never_spoil_the_batch(aircraft):
     """A batch mixing a no-liftoff, a porpoising and a no-screen design with good ones: each gets
-    its own status, and the good ones are the same bits as when run without the failures."""
+    its own status, and the good ones are what they are without the failures (to 1e-9: a block's
+    companions may move the event root find's last bits, see amphijax.sweep)."""
     names = ["thrust_scale", "pitch_gain", "cg_x_m"]
     v0 = np.asarray(DesignView(names).values(aircraft))
     good = np.array([v0, v0 * [1.0, 1.1, 1.0], v0 + [0.0, 0.0, 0.1]])
@@ -86,7 +87,10 @@ def test_failures_never_spoil_the_batch(aircraft):
                                               (LIFTED_OFF, NO_LIFTOFF, LIFTED_OFF, PORPOISING, NO_SCREEN, LIFTED_OFF)]
     alone = sweep(aircraft, design=names, values=good, lanes=4)
     assert (alone.status == LIFTED_OFF).all()
-    assert _same(r[np.array([0, 2, 5])], alone) == []
+    good_r = r[np.array([0, 2, 5])]
+    assert (good_r.status == alone.status).all()
+    for k in ("liftoff_distance", "liftoff_time", "screen_distance", "screen_time"):
+        np.testing.assert_allclose(getattr(good_r, k), getattr(alone, k), rtol=1e-9)
     f = r.fractions()
     assert f["lifted off"] == pytest.approx(0.5) and sum(f.values()) == pytest.approx(1.0)
     # the batch-of-aircraft mode: the same designs as a stack of aircraft
