@@ -324,7 +324,7 @@ def add_montecarlo_parser(subparsers):
                    help="samples for the gradient of the mean liftoff distance (default min(N, 32); 0: none)")
     m.add_argument("--design", default=None,
                    help="comma-separated design parameters for the gradient (default: the sensitivity set)")
-    m.add_argument("--rtol", type=_rtol, default=None, help="relative tolerance of the sweep (default 1e-3)")
+    m.add_argument("--rtol", type=_rtol, default=None, help="adaptive solve at this relative tolerance (default: amphijax.sweep.SWEEP_OPTIONS, constant steps at the noise knots on the water, 1e-3 in the climb)")
     m.add_argument("--lanes", type=_positive_int("--lanes"), default=None,
                    help="takeoffs per compiled call (default 64); results depend on it in the last bits only")
     m.add_argument("--json", action="store_true", help="print one JSON object")

@@ -1,9 +1,13 @@
 """Exact gradients of takeoff performance with respect to the design, and their FD check.
 
-Reverse-mode AD through the diffrax solve (RecursiveCheckpointAdjoint) and through the
-root-found liftoff and screen events (implicit function theorem), so that one backward pass
-gives the gradient of each quantity with respect to every design parameter.
+AD through the diffrax solve and through the root-found liftoff and screen events (implicit
+function theorem). With a handful of parameters forward mode (``jax.jacfwd``,
+``diffrax.ForwardMode``) gives the whole Jacobian, every quantity against every parameter, in
+one pass, cheaper than reverse mode's one backward pass per quantity (benchmarks/grad_cost.py);
+``mode="reverse"`` (RecursiveCheckpointAdjoint) is the choice for many parameters.
 """
+
+import dataclasses
 
 import equinox as eqx
 import jax
@@ -30,15 +34,23 @@ def performance(ac, options=CHECK_OPTIONS):
     return jnp.stack([r.liftoff_distance, r.liftoff_time, r.screen_distance]), r.status
 
 
-def design_jacobian(ac, names=DEFAULT_DESIGN, options=CHECK_OPTIONS):
-    """Values, Jacobian d(quantity)/d(parameter) in file units, and the status."""
+def design_jacobian(ac, names=DEFAULT_DESIGN, options=CHECK_OPTIONS, mode="forward"):
+    """Values, Jacobian d(quantity)/d(parameter) in file units, and the status.
+
+    ``mode``: "forward" (jacfwd, one pass for all quantities) or "reverse" (jacrev).
+    """
+    if mode not in ("forward", "reverse"):
+        raise ValueError(f"mode must be 'forward' or 'reverse', got {mode!r}")
     view = DesignView(names)
     v0 = view.values(ac)
+    options = dataclasses.replace(options, adjoint=mode)
 
     def f(v):
-        return performance(view.apply(ac, v), options)
+        q, status = performance(view.apply(ac, v), options)
+        return q, (q, status)
 
-    (values, status), jac = eqx.filter_jit(lambda v: (f(v), jax.jacrev(lambda u: f(u)[0])(v)))(v0)
+    jacobian = jax.jacfwd if mode == "forward" else jax.jacrev
+    jac, (values, status) = eqx.filter_jit(jacobian(f, has_aux=True))(v0)
     return view, np.asarray(v0), np.asarray(values), np.asarray(jac), int(status)
 
 

@@ -7,6 +7,8 @@ runs to the screen height of the hull's lowest point. Failures end the solve ear
 status; nothing is raised from traced code.
 """
 
+import dataclasses
+
 import diffrax as dfx
 import equinox as eqx
 import jax
@@ -28,7 +30,7 @@ STATUS = (
     "porpoising",  # 2: pitch oscillation on the water beyond 1° (dynamics.pitch_oscillation)
     "diverged",  # 3: nose-in, pitch or draft out of bounds
     "non-finite state",  # 4
-    "step limit reached",  # 5
+    "step limit reached",  # 5: of the solver, or of the event root find
     "no screen height",  # 6: lifted off, then touched the water again or did not climb
 )
 LIFTED_OFF, NO_LIFTOFF, PORPOISING, DIVERGED, NON_FINITE, STEP_LIMIT, NO_SCREEN = range(7)
@@ -36,6 +38,7 @@ LIFTED_OFF, NO_LIFTOFF, PORPOISING, DIVERGED, NON_FINITE, STEP_LIMIT, NO_SCREEN 
 PITCH_LIMIT = np.radians(20.0)  # |θ| beyond this on the water is a nose-in or a stall [rad]
 PORPOISING_AMPLITUDE = np.radians(1.0)  # |θ − 2 lag₁θ + lag₂θ| on the water beyond this [rad]
 CLIMB_TIME = 30.0  # the screen must be reached within this time after liftoff [s]
+DT0 = 0.02  # first trial step of the adaptive solves [s]
 
 
 class SolverOptions(eqx.Module):
@@ -44,6 +47,30 @@ class SolverOptions(eqx.Module):
     max_steps: int = eqx.field(static=True, default=8192)
     dtmax: float = eqx.field(static=True, default=0.25)  # guards against skipping two crossings
     history_dt: float = eqx.field(static=True, default=0.1)  # [s]; 0 saves no history
+    #: Water run in constant Tsit5 steps of the cue-noise knot interval (1/cue_noise_rate), the
+    #: climb adaptive as usual. For large noisy sweeps: with 20 Hz noise the adaptive solve is
+    #: clipped to every knot anyway, and the constant steps drop the controller's work (about
+    #: 1.3x faster, accuracy as rtol 1e-3: amphijax.sweep.SWEEP_OPTIONS). rtol/atol then apply
+    #: to the climb only.
+    fixed_step: bool = eqx.field(static=True, default=False)
+    #: Gauss-Legendre sections per body (fore and aft) for the force calls of the run; 0 keeps
+    #: the hull's own (``quadrature_points``, 48 by default; flotation and the wave table always
+    #: use it). Fewer trade accuracy for speed. Measured against 96 (noise-free, rtol 1e-10):
+    #: liftoff distance 7e-5 off at 48, 2.7e-4 at 32, 4.0e-4 at 24; on 128 noisy sweep takeoffs
+    #: (float32, one core) 32 ran 14 % and 24 ran 24 % faster than 48, with median errors of
+    #: 3.9e-4 and 1.0e-3 against 2.6e-4. Sweeps keep 48.
+    sections: int = eqx.field(static=True, default=0)
+    #: How the solve is differentiated: "reverse" (RecursiveCheckpointAdjoint with a checkpoint
+    #: every step, for jax.grad / jacrev) or "forward" (diffrax.ForwardMode, for jax.jvp /
+    #: jacfwd). For a handful of design parameters forward mode is the cheaper full gradient
+    #: (benchmarks/grad_cost.py: 7 parameters, about 4.2x a forward takeoff against 5.2x).
+    adjoint: str = eqx.field(static=True, default="reverse")
+
+    def __check_init__(self):
+        if self.adjoint not in ("reverse", "forward"):
+            raise ValueError(f"SolverOptions.adjoint must be 'reverse' or 'forward', got {self.adjoint!r}")
+        if self.sections < 0:
+            raise ValueError(f"SolverOptions.sections must be >= 0 (0 = the hull's own), got {self.sections}")
 
 
 class TakeoffResult(eqx.Module):
@@ -100,12 +127,31 @@ def _touchdown(t, y, args, **kwargs):
     return (low < -0.05) | (jnp.abs(y[TH]) > PITCH_LIMIT) | ~jnp.all(jnp.isfinite(y))
 
 
-_ROOT = optx.Newton(rtol=1e-10, atol=1e-10)
-WATER_EVENT = dfx.Event((_liftoff, _water_failure, _porpoising), root_finder=_ROOT, direction=(True, None, None))
-AIR_EVENT = dfx.Event((_screen, _touchdown), root_finder=_ROOT, direction=(True, None))
+def _events(dtype):
+    """The water-run and climb events, their Newton root find converged to 1e-10 in float64 and
+    to 1e-4 in float32, where 1e-10 cannot be met and the solve would end with the root finder's
+    step limit instead of the event. optimistix also asks |f| < atol: the event heights carry
+    float32 round-off of 1e-6-1e-5 m (measured: at 1e-5, 8 of 128 noisy takeoffs still failed to
+    converge; at 1e-4 none). A height tolerance of 1e-4 m is a time error of 1e-3 s at the
+    slowest liftoff climb rate (0.1 m/s), far below what rtol 1e-3 sweeps resolve."""
+    tol = 1e-10 if np.finfo(dtype).eps < 1e-12 else 1e-4
+    root = optx.Newton(rtol=tol, atol=tol)
+    water = dfx.Event((_liftoff, _water_failure, _porpoising), root_finder=root, direction=(True, None, None))
+    air = dfx.Event((_screen, _touchdown), root_finder=root, direction=(True, None))
+    return water, air
 
 
-def initial_state(aircraft, table, noise):
+WATER_EVENT, AIR_EVENT = _events(np.float64)
+
+
+def _step_limit(result):
+    """The solver's step limit, or the event root finder's (its step limit or divergence)."""
+    r = dfx.RESULTS
+    return ((result == r.max_steps_reached) | (result == r.nonlinear_max_steps_reached)
+            | (result == r.nonlinear_divergence))
+
+
+def initial_state(aircraft, table, noise, points=None):
     """State at the paper's start: given speed and pitch, heave in vertical equilibrium, the
     elevator at the pilot's command and the engines at ground idle."""
     ac = aircraft
@@ -119,8 +165,8 @@ def initial_state(aircraft, table, noise):
         return jnp.stack([z, h, run.initial_speed, z, run.initial_pitch, z, de0, idle,
                           de0, z, idle, z, run.initial_pitch, z, z, run.initial_pitch, run.initial_pitch])
 
-    args = TakeoffArgs(aircraft=ac, points=hull_points(ac.hull), table=table, noise=noise,
-                       liftoff_time=jnp.asarray(jnp.inf))
+    points = hull_points(ac.hull) if points is None else points
+    args = TakeoffArgs(aircraft=ac, points=points, table=table, noise=noise, liftoff_time=jnp.asarray(jnp.inf))
 
     def vertical(h, _):
         f = forces(0.0, make(h), args)
@@ -130,7 +176,9 @@ def initial_state(aircraft, table, noise):
     return make(sol.value), args
 
 
-def _controller(opts: SolverOptions, noise, use_noise: bool):
+def _controller(opts: SolverOptions, noise, use_noise: bool, *, water: bool = False):
+    if water and opts.fixed_step:
+        return dfx.ConstantStepSize()
     pid = dfx.PIDController(rtol=opts.rtol, atol=opts.atol, dtmax=opts.dtmax)
     if use_noise:
         return dfx.ClipStepSizeController(pid, step_ts=noise.knots)
@@ -171,15 +219,24 @@ def simulate(aircraft, *, key=None, table=None, options: SolverOptions = SolverO
     noise = sample_cue_noise(key, ac.pilot, end + CLIMB_TIME)
     if table is None:
         table = rest_wave_table(ac)
-    y0, args = initial_state(ac, table, noise)
+    points = None
+    if options.sections and options.sections != ac.hull.quadrature_points:
+        points = hull_points(dataclasses.replace(ac.hull, quadrature_points=options.sections))
+    y0, args = initial_state(ac, table, noise, points)
+    water_event, air_event = _events(y0.dtype)
     term = dfx.ODETerm(vector_field)
     solver = dfx.Tsit5()
     ctrl = _controller(options, noise, key is not None)
-    adjoint = dfx.RecursiveCheckpointAdjoint(checkpoints=options.max_steps)
+    ctrl1 = _controller(options, noise, key is not None, water=True)
+    dt1 = 1.0 / ac.pilot.cue_noise_rate if options.fixed_step else DT0
+    if options.adjoint == "forward":
+        adjoint = dfx.ForwardMode()
+    else:
+        adjoint = dfx.RecursiveCheckpointAdjoint(checkpoints=options.max_steps)
     n_hist = int(round(end / options.history_dt)) + 1 if options.history_dt > 0 else 0
     saveat1 = _saveat(jnp.linspace(0.0, end, n_hist) if n_hist else None)
-    s1 = dfx.diffeqsolve(term, solver, 0.0, end, 0.02, y0, args=args, stepsize_controller=ctrl,
-                         event=WATER_EVENT, saveat=saveat1, adjoint=adjoint, max_steps=options.max_steps,
+    s1 = dfx.diffeqsolve(term, solver, 0.0, end, dt1, y0, args=args, stepsize_controller=ctrl1,
+                         event=water_event, saveat=saveat1, adjoint=adjoint, max_steps=options.max_steps,
                          throw=False)
     (t1s, h1s), (y1s, hy1s) = _split(s1)
     y_lof = y1s[-1]
@@ -187,18 +244,20 @@ def simulate(aircraft, *, key=None, table=None, options: SolverOptions = SolverO
     lifted = dfx.is_event(s1.result) & s1.event_mask[0]
     failed = dfx.is_event(s1.result) & s1.event_mask[1]
     porpoising = dfx.is_event(s1.result) & s1.event_mask[2] & ~s1.event_mask[1]
-    step_limit = s1.result == dfx.RESULTS.max_steps_reached
+    # the solver's or the event root finder's step limit: never reported as a plain 'no liftoff'
+    step_limit = _step_limit(s1.result)
     # climb: start at liftoff (or, when there was none, at a harmless dummy time)
     t0_2 = jnp.where(lifted, t_lof, 0.0)
     y0_2 = jnp.where(lifted, y_lof, y0)
     args2 = eqx.tree_at(lambda a: a.liftoff_time, args, t0_2)
     n2 = int(round(CLIMB_TIME / options.history_dt)) if options.history_dt > 0 else 0
     saveat2 = _saveat(t0_2 + jnp.linspace(0.0, CLIMB_TIME, n2 + 1)[1:] if n2 else None)
-    s2 = dfx.diffeqsolve(term, solver, t0_2, t0_2 + CLIMB_TIME, 0.02, y0_2, args=args2, stepsize_controller=ctrl,
-                         event=AIR_EVENT, saveat=saveat2, adjoint=adjoint, max_steps=options.max_steps, throw=False)
+    s2 = dfx.diffeqsolve(term, solver, t0_2, t0_2 + CLIMB_TIME, DT0, y0_2, args=args2, stepsize_controller=ctrl,
+                         event=air_event, saveat=saveat2, adjoint=adjoint, max_steps=options.max_steps, throw=False)
     (t2s, h2s), (y2s, hy2s) = _split(s2)
     y_scr = y2s[-1]
     screened = dfx.is_event(s2.result) & s2.event_mask[0]
+    step_limit = step_limit | (lifted & _step_limit(s2.result))
     finite = jnp.all(jnp.isfinite(y_lof)) & (~lifted | jnp.all(jnp.isfinite(y_scr)))
     status = jnp.select(
         [~finite | (failed & ~jnp.all(jnp.isfinite(y_lof))), failed, porpoising, step_limit, ~lifted, ~screened],

@@ -2,7 +2,8 @@
 
 Every takeoff runs from the start of the water run to the screen height with visual-cue noise
 (dvarv 0.05, sea state 4; sample i uses fold_in(key(0), i)), histories off, through
-amphijax.sweep with its default solver options (rtol 1e-3). Batch sizes 1, 64, 1024 and 10000;
+amphijax.sweep with its default solver options (SWEEP_OPTIONS: the water run in constant Tsit5
+steps at the 20 Hz cue-noise knots, the climb adaptive at rtol 1e-3). Batch sizes 1, 64, 1024 and 10000;
 the compile time is measured apart (first call minus a warm call of the same shape), every
 timing below is warm. Each dtype runs in its own processes (float32 needs jax_enable_x64 off).
 
@@ -88,7 +89,7 @@ def worker(dtype, batches, processes=1, process_id=0, coordinator=None):
             print(f"  [{dtype}] batch {b:6d}: {best:8.2f} s, {b / best:8.1f} takeoffs/s, lifted off {ok.mean():.1%}",
                   file=sys.stderr, flush=True)
     return {"dtype": dtype, "devices": ndev, "processes": jax.process_count(), "rtol": SWEEP_OPTIONS.rtol,
-            "atol": SWEEP_OPTIONS.atol,
+            "atol": SWEEP_OPTIONS.atol, "fixed_step": SWEEP_OPTIONS.fixed_step,
             "compile_seconds": {str(k): v for k, v in compile_s.items()}, "rows": rows}
 
 

@@ -229,3 +229,62 @@ def test_cli_montecarlo_json_and_files(tmp_path, capsys):
     direct = run_montecarlo(amphijax.load_aircraft("ag600-class"), 12, DVARV, seed=3, gradient_samples=0)
     assert direct.summary["indicators"] == s["indicators"]
     assert SWEEP_OPTIONS.rtol == s["solver"]["rtol"]
+
+
+def test_sweep_options_agree_with_the_default_solve(aircraft):
+    """SWEEP_OPTIONS (water run in constant steps at the cue-noise knots, climb at rtol 1e-3)
+    against simulate's float64 default on the same noisy and noise-free takeoffs: the liftoff
+    and screen distances within 2e-3 relative (measured on 128 noisy samples: median 2.6e-4)."""
+    noisy = with_dvarv(aircraft, DVARV)
+    keys = sample_keys(3, 4)
+    fast = sweep(noisy, keys=keys, lanes=4)
+    tight = sweep(noisy, keys=keys, lanes=4, options=amphijax.SolverOptions(history_dt=0.0))
+    assert (fast.status == LIFTED_OFF).all() and (tight.status == LIFTED_OFF).all()
+    assert fast.num_steps.min() >= 0.9 * aircraft.pilot.cue_noise_rate * tight.liftoff_time.min()
+    for k in ("liftoff_distance", "screen_distance"):
+        np.testing.assert_allclose(getattr(fast, k), getattr(tight, k), rtol=2e-3)
+    calm = amphijax.simulate(aircraft, options=SWEEP_OPTIONS)
+    ref = amphijax.simulate(aircraft, options=amphijax.SolverOptions(history_dt=0.0))
+    assert int(calm.status) == LIFTED_OFF
+    np.testing.assert_allclose(float(calm.liftoff_distance), float(ref.liftoff_distance), rtol=1e-3)
+
+
+FLOAT32_SCRIPT = """
+import json, jax
+jax.config.update("jax_enable_x64", False)
+import numpy as np
+import amphijax
+from amphijax.montecarlo import with_dvarv
+from amphijax.sweep import sample_keys, sweep
+ac = amphijax.load_aircraft("ag600-class")
+calm = amphijax.simulate(ac, options=amphijax.SolverOptions(rtol=1e-3, atol=1e-5, history_dt=0.0))
+r = sweep(with_dvarv(ac, 0.05), keys=sample_keys(0, 8), lanes=8)
+print(json.dumps({"dtype": str(calm.liftoff_distance.dtype), "status": int(calm.status),
+                  "distance": float(calm.liftoff_distance), "sweep_status": r.status.tolist()}))
+"""
+
+
+def test_float32_takeoffs_lift_off(aircraft):
+    """In float32 the event root find converges (its tolerance follows the dtype), so a takeoff
+    is reported lifted off, not 'no liftoff', and lands within 1e-3 of float64 (regression: a
+    1e-10 root-find tolerance made every float32 takeoff end on the root finder's step limit)."""
+    import subprocess
+    import sys
+
+    out = subprocess.run([sys.executable, "-c", FLOAT32_SCRIPT], capture_output=True, text=True, timeout=600,
+                         env={**__import__("os").environ, "JAX_ENABLE_X64": "0"})
+    assert out.returncode == 0, out.stderr[-2000:]
+    res = json.loads(out.stdout.strip().splitlines()[-1])
+    assert res["dtype"] == "float32"
+    assert res["status"] == LIFTED_OFF and res["sweep_status"] == [LIFTED_OFF] * 8
+    ref = amphijax.simulate(aircraft, options=amphijax.SolverOptions(history_dt=0.0))
+    assert res["distance"] == pytest.approx(float(ref.liftoff_distance), rel=1e-3)
+
+
+def test_fewer_sections_are_close(aircraft):
+    """SolverOptions.sections: 32 sections per body move the liftoff distance by < 1e-3."""
+    ref = amphijax.simulate(aircraft, options=amphijax.SolverOptions(history_dt=0.0))
+    few = amphijax.simulate(aircraft, options=amphijax.SolverOptions(history_dt=0.0, sections=32))
+    assert int(few.status) == LIFTED_OFF
+    rel = abs(float(few.liftoff_distance) / float(ref.liftoff_distance) - 1)
+    assert 0 < rel < 1e-3
