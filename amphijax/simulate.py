@@ -47,11 +47,12 @@ class SolverOptions(eqx.Module):
     max_steps: int = eqx.field(static=True, default=8192)
     dtmax: float = eqx.field(static=True, default=0.25)  # guards against skipping two crossings
     history_dt: float = eqx.field(static=True, default=0.1)  # [s]; 0 saves no history
-    #: Water run in constant Tsit5 steps of the cue-noise knot interval (1/cue_noise_rate), the
-    #: climb adaptive as usual. For large noisy sweeps: with 20 Hz noise the adaptive solve is
-    #: clipped to every knot anyway, and the constant steps drop the controller's work (about
-    #: 1.3x faster, accuracy as rtol 1e-3: amphijax.sweep.SWEEP_OPTIONS). rtol/atol then apply
-    #: to the climb only.
+    #: With cue noise (a key): constant Tsit5 steps of the noise knot interval (1/cue_noise_rate),
+    #: on the water from t = 0 (on the knots) and in the climb from liftoff. For large noisy
+    #: sweeps: with 20 Hz noise the adaptive solve is clipped to every knot anyway, and constant
+    #: steps drop the controller's work (about 1.35x faster, accuracy as rtol 1e-3:
+    #: amphijax.sweep.SWEEP_OPTIONS). rtol/atol are then unused. Without a key the solve stays
+    #: adaptive (a calm run needs a quarter of the steps).
     fixed_step: bool = eqx.field(static=True, default=False)
     #: Gauss-Legendre sections per body (fore and aft) for the force calls of the run; 0 keeps
     #: the hull's own (``quadrature_points``, 48 by default; flotation and the wave table always
@@ -176,8 +177,8 @@ def initial_state(aircraft, table, noise, points=None):
     return make(sol.value), args
 
 
-def _controller(opts: SolverOptions, noise, use_noise: bool, *, water: bool = False):
-    if water and opts.fixed_step:
+def _controller(opts: SolverOptions, noise, use_noise: bool):
+    if opts.fixed_step and use_noise:
         return dfx.ConstantStepSize()
     pid = dfx.PIDController(rtol=opts.rtol, atol=opts.atol, dtmax=opts.dtmax)
     if use_noise:
@@ -227,15 +228,14 @@ def simulate(aircraft, *, key=None, table=None, options: SolverOptions = SolverO
     term = dfx.ODETerm(vector_field)
     solver = dfx.Tsit5()
     ctrl = _controller(options, noise, key is not None)
-    ctrl1 = _controller(options, noise, key is not None, water=True)
-    dt1 = 1.0 / ac.pilot.cue_noise_rate if options.fixed_step else DT0
+    dt0 = 1.0 / ac.pilot.cue_noise_rate if options.fixed_step and key is not None else DT0
     if options.adjoint == "forward":
         adjoint = dfx.ForwardMode()
     else:
         adjoint = dfx.RecursiveCheckpointAdjoint(checkpoints=options.max_steps)
     n_hist = int(round(end / options.history_dt)) + 1 if options.history_dt > 0 else 0
     saveat1 = _saveat(jnp.linspace(0.0, end, n_hist) if n_hist else None)
-    s1 = dfx.diffeqsolve(term, solver, 0.0, end, dt1, y0, args=args, stepsize_controller=ctrl1,
+    s1 = dfx.diffeqsolve(term, solver, 0.0, end, dt0, y0, args=args, stepsize_controller=ctrl,
                          event=water_event, saveat=saveat1, adjoint=adjoint, max_steps=options.max_steps,
                          throw=False)
     (t1s, h1s), (y1s, hy1s) = _split(s1)
@@ -252,7 +252,7 @@ def simulate(aircraft, *, key=None, table=None, options: SolverOptions = SolverO
     args2 = eqx.tree_at(lambda a: a.liftoff_time, args, t0_2)
     n2 = int(round(CLIMB_TIME / options.history_dt)) if options.history_dt > 0 else 0
     saveat2 = _saveat(t0_2 + jnp.linspace(0.0, CLIMB_TIME, n2 + 1)[1:] if n2 else None)
-    s2 = dfx.diffeqsolve(term, solver, t0_2, t0_2 + CLIMB_TIME, DT0, y0_2, args=args2, stepsize_controller=ctrl,
+    s2 = dfx.diffeqsolve(term, solver, t0_2, t0_2 + CLIMB_TIME, dt0, y0_2, args=args2, stepsize_controller=ctrl,
                          event=air_event, saveat=saveat2, adjoint=adjoint, max_steps=options.max_steps, throw=False)
     (t2s, h2s), (y2s, hy2s) = _split(s2)
     y_scr = y2s[-1]

@@ -56,16 +56,15 @@ _sim = importlib.import_module("amphijax.simulate")  # the package attribute is 
 SolverOptions = _sim.SolverOptions
 STATUS = _sim.STATUS
 
-#: Options for large sweeps: histories off, the water run in constant steps of the cue-noise
-#: knot interval (0.05 s at 20 Hz: SolverOptions.fixed_step), the climb adaptive at rtol 1e-3
-#: (porpoising is still detected: it is an event of the solve). Against rtol 1e-8, on 128 noisy
-#: takeoffs (dvarv 0.05, float64) the liftoff distance differs by 2.0e-4 (median) and 9e-4
-#: (90th percentile) relative, the screen distance by 1.1e-4 and 2.7e-4; a few samples with a
-#: grazing first water exit move by up to 5 % (the exit shifts to the next bounce), and the mean
-#: moves by 0.01 m, far inside its standard error (1.7 m) and the 2.6 % spread the noise itself
-#: causes. Adaptive rtol 1e-3 gives the same agreement 1.3x slower (/tmp measurement, repeated by
-#: benchmarks/throughput.py). Noise-free takeoffs agree with SciPy at 1e-10 within 5e-4
-#: (benchmarks/peer_scipy.py).
+#: Options for large sweeps: histories off; with cue noise, constant Tsit5 steps at the 20 Hz
+#: noise knots (SolverOptions.fixed_step; porpoising is still detected: it is an event of the
+#: solve); without noise adaptive at rtol 1e-3. Against rtol 1e-8, on 128 noisy takeoffs
+#: (dvarv 0.05, float64) the liftoff distance differs by 2.0e-4 (median) and 9e-4 (90th
+#: percentile) relative, the screen distance by 1.0e-4 and 2.7e-4; a few samples with a grazing
+#: first water exit move by up to 5 % (the exit shifts to the next bounce), and the mean moves by
+#: 0.01 m, far inside its standard error (1.7 m) and the 2.6 % spread the noise itself causes.
+#: Adaptive rtol 1e-3 gives the same agreement 1.35x slower. Noise-free takeoffs agree with SciPy
+#: at 1e-10 within 5e-4 (benchmarks/peer_scipy.py).
 SWEEP_OPTIONS = SolverOptions(rtol=1e-3, atol=1e-5, history_dt=0.0, fixed_step=True)
 
 #: Takeoffs compiled side by side per call. Wider blocks gain little per takeoff on a CPU (1024

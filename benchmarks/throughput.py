@@ -2,8 +2,8 @@
 
 Every takeoff runs from the start of the water run to the screen height with visual-cue noise
 (dvarv 0.05, sea state 4; sample i uses fold_in(key(0), i)), histories off, through
-amphijax.sweep with its default solver options (SWEEP_OPTIONS: the water run in constant Tsit5
-steps at the 20 Hz cue-noise knots, the climb adaptive at rtol 1e-3). Batch sizes 1, 64, 1024 and 10000;
+amphijax.sweep with its default solver options (SWEEP_OPTIONS: constant Tsit5 steps at the 20 Hz
+cue-noise knots). Batch sizes 1, 64, 1024 and 10000;
 the compile time is measured apart (first call minus a warm call of the same shape), every
 timing below is warm. Each dtype runs in its own processes (float32 needs jax_enable_x64 off).
 
