@@ -9,6 +9,12 @@ finite-difference slope and the AD gradient. Writes out/smoothness/scan.png and
 benchmarks/results/smoothness.json.
 
     python optimise/smoothness_scan.py [--points N]
+    python optimise/smoothness_scan.py --zoom step_position_m -0.095 -0.065 [--points 31]
+
+``--zoom NAME LO HI`` scans NAME from reference+LO to reference+HI (file units) instead, to
+resolve a bend: the AD gradient against central differences at that spacing, the slope range,
+and how the step keel leaves the water (its raw height's maximum over the 4 s before liftoff,
+and its rate at liftoff) at each point. Writes benchmarks/results/smoothness_zoom.json.
 """
 
 import argparse
@@ -58,13 +64,62 @@ def scan(ac, name, points):
             "fd_vs_ad_slope_max_rel": slope_err}
 
 
+def zoom(ac, name, lo, hi, points):
+    """Fine scan of one parameter around a bend, with the step keel's exit at each point."""
+    from amphijax.dynamics import H, TH
+    from amphijax.hull import raw_step_height
+
+    view = DesignView([name])
+    v0 = float(view.values(ac)[0])
+    grid = v0 + np.linspace(lo, hi, points)
+    opts = SolverOptions(rtol=OPTIONS.rtol, atol=OPTIONS.atol, history_dt=0.05)
+
+    def one(v):
+        def f(u):
+            a = view.apply(ac, u[None])
+            r = simulate(a, options=opts)
+            m = a.mass
+            height = jax.vmap(lambda y: raw_step_height(a.hull, m.cg_x, m.cg_z, y[H], y[TH]))(r.states)
+            before = (r.times < r.liftoff_time) & (r.times > r.liftoff_time - 4.0)
+            skim = jnp.max(jnp.where(before, height, -jnp.inf))
+            return r.liftoff_distance, skim
+
+        (value, skim), grad = jax.value_and_grad(f, has_aux=True)(v)
+        return value, grad, skim
+
+    values, grads, skims = (np.asarray(x) for x in eqx.filter_jit(jax.vmap(one))(jnp.asarray(grid)))
+    h = grid[1] - grid[0]
+    fd = (values[2:] - values[:-2]) / (2 * h)
+    err = np.abs(fd - grads[1:-1]) / np.max(np.abs(grads))
+    return {"parameter": name, "grid": grid.tolist(), "liftoff_distance_m": values.tolist(),
+            "gradient": grads.tolist(), "step_skim_max_m": skims.tolist(), "spacing": float(h),
+            "fd_vs_ad_median_rel": float(np.median(err)), "fd_vs_ad_max_rel": float(err.max()),
+            "largest_jump_over_slope_h": float(np.max(np.abs(np.diff(values)) / (np.abs(grads[:-1]) * h + 1e-9))),
+            "slope_range": [float(grads.min()), float(grads.max())]}
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("aircraft", nargs="?", default="ag600-class")
-    ap.add_argument("--points", type=int, default=41)
+    ap.add_argument("--points", type=int, default=None, help="grid points (default 41, 31 with --zoom)")
+    ap.add_argument("--zoom", nargs=3, metavar=("NAME", "LO", "HI"), default=None)
     ap.add_argument("--out", default="out/smoothness")
     args = ap.parse_args(argv)
     ac = load_aircraft(args.aircraft)
+    res = Path(__file__).resolve().parents[1] / "benchmarks" / "results"
+    res.mkdir(parents=True, exist_ok=True)
+    if args.zoom:
+        z = zoom(ac, args.zoom[0], float(args.zoom[1]), float(args.zoom[2]), args.points or 31)
+        print(f"{z['parameter']}: spacing {z['spacing']:.3g}; slope {z['slope_range'][0]:.4g}..{z['slope_range'][1]:.4g} "
+              f"m per unit; AD vs central FD: median {z['fd_vs_ad_median_rel']:.2e}, max {z['fd_vs_ad_max_rel']:.2e} "
+              f"(of the largest |slope|)")
+        for g, v, d, k in zip(z["grid"], z["liftoff_distance_m"], z["gradient"], z["step_skim_max_m"]):
+            print(f"  {g:12.6g}  liftoff {v:10.4f} m  slope {d:10.4g}  step keel's highest point in the 4 s before "
+                  f"liftoff {1e3 * k:+7.3f} mm")
+        (res / "smoothness_zoom.json").write_text(json.dumps(z, indent=1))
+        print(f"wrote {res / 'smoothness_zoom.json'}")
+        return 0
+    args.points = args.points or 41
     results = {}
     for name in DEFAULT_DESIGN:
         r = scan(ac, name, args.points)
@@ -88,8 +143,6 @@ def main(argv=None):
     fig.suptitle("Liftoff distance over ±10 % scans of each design parameter")
     fig.tight_layout()
     fig.savefig(out / "scan.png", dpi=100)
-    res = Path(__file__).resolve().parents[1] / "benchmarks" / "results"
-    res.mkdir(parents=True, exist_ok=True)
     (res / "smoothness.json").write_text(json.dumps(results, indent=1))
     print(f"wrote {out / 'scan.png'} and {res / 'smoothness.json'}")
 
