@@ -57,14 +57,15 @@ class SolverOptions(eqx.Module):
     #: Gauss-Legendre sections per body (fore and aft) for the force calls of the run; 0 keeps
     #: the hull's own (``quadrature_points``, 48 by default; flotation and the wave table always
     #: use it). Fewer trade accuracy for speed. Measured against 96 (noise-free, rtol 1e-10):
-    #: liftoff distance 7e-5 off at 48, 2.7e-4 at 32, 4.0e-4 at 24; on 128 noisy sweep takeoffs
-    #: (float32, one core) 32 ran 14 % and 24 ran 24 % faster than 48, with median errors of
-    #: 3.9e-4 and 1.0e-3 against 2.6e-4. Sweeps keep 48.
+    #: liftoff distance 7e-5 off at 48, 2.7e-4 at 32, 4.0e-4 at 24. In noisy sweeps 32 ran 14 %
+    #: and 24 ran 24 % faster than 48 (float32, one core), but against rtol 1e-8 on 128 noisy
+    #: takeoffs (float64) 32 gave a median error of 3.0e-4 and a mean shift of 0.44 m, against
+    #: 2.0e-4 and 0.01 m at 48, and 24 about 1e-3. Sweeps keep 48.
     sections: int = eqx.field(static=True, default=0)
     #: How the solve is differentiated: "reverse" (RecursiveCheckpointAdjoint with a checkpoint
     #: every step, for jax.grad / jacrev) or "forward" (diffrax.ForwardMode, for jax.jvp /
     #: jacfwd). For a handful of design parameters forward mode is the cheaper full gradient
-    #: (benchmarks/grad_cost.py: 7 parameters, about 4.2x a forward takeoff against 5.2x).
+    #: (benchmarks/grad_cost.py: 7 parameters, 3.7-4.0x a forward takeoff against 4.6-5.1x).
     adjoint: str = eqx.field(static=True, default="reverse")
 
     def __check_init__(self):
