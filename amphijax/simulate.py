@@ -129,15 +129,30 @@ def _touchdown(t, y, args, **kwargs):
     return (low < -0.05) | (jnp.abs(y[TH]) > PITCH_LIMIT) | ~jnp.all(jnp.isfinite(y))
 
 
+def _event_tolerance(dtype):
+    return 1e-10 if np.finfo(dtype).eps < 1e-12 else 1e-4
+
+
 def _events(dtype):
-    """The water-run and climb events, their Newton root find converged to 1e-10 in float64 and
-    to 1e-4 in float32, where 1e-10 cannot be met and the solve would end with the root finder's
-    step limit instead of the event. optimistix also asks |f| < atol: the event heights carry
-    float32 round-off of 1e-6-1e-5 m (measured: at 1e-5, 8 of 128 noisy takeoffs still failed to
-    converge; at 1e-4 none). A height tolerance of 1e-4 m is a time error of 1e-3 s at the
-    slowest liftoff climb rate (0.1 m/s), far below what rtol 1e-3 sweeps resolve."""
-    tol = 1e-10 if np.finfo(dtype).eps < 1e-12 else 1e-4
-    root = optx.Newton(rtol=tol, atol=tol)
+    """The water-run and climb events, their crossing refined by a root find converged to 1e-10
+    in float64 (Levenberg-Marquardt) and to 1e-4 in float32 (Newton).
+
+    Why these choices, all measured on noisy takeoffs: in float64 Newton (optimistix) failed to
+    converge on 2 of 48 takeoffs of a tight pilot (K_θ × 1.8, dvarv 0.025), where the step keel
+    skims the surface and its height touches zero almost tangentially within a step; the damped
+    steps of Levenberg-Marquardt converge on all of them and give the same roots elsewhere (the
+    reference liftoff distance moves by 2e-14). In float32 a tolerance of 1e-10 cannot be met:
+    the event heights carry 1e-6-1e-5 m of round-off (Newton at 1e-5: 8 of 128 reference
+    takeoffs failed; at 1e-4 none; Levenberg-Marquardt at 1e-4: 1 of 8); 1e-4 m is 1e-3 s at the
+    slowest liftoff climb rate (0.1 m/s). A refined crossing is checked afterwards
+    (:func:`simulate`): a residual above 100× the tolerance is reported as 'step limit reached',
+    never as a liftoff.
+    """
+    tol = _event_tolerance(dtype)
+    if tol < 1e-9:
+        root = optx.LevenbergMarquardt(rtol=tol, atol=tol)
+    else:
+        root = optx.Newton(rtol=tol, atol=tol)
     water = dfx.Event((_liftoff, _water_failure, _porpoising), root_finder=root, direction=(True, None, None))
     air = dfx.Event((_screen, _touchdown), root_finder=root, direction=(True, None))
     return water, air
@@ -245,8 +260,12 @@ def simulate(aircraft, *, key=None, table=None, options: SolverOptions = SolverO
     lifted = dfx.is_event(s1.result) & s1.event_mask[0]
     failed = dfx.is_event(s1.result) & s1.event_mask[1]
     porpoising = dfx.is_event(s1.result) & s1.event_mask[2] & ~s1.event_mask[1]
-    # the solver's or the event root finder's step limit: never reported as a plain 'no liftoff'
-    step_limit = _step_limit(s1.result)
+    # the solver's or the event root finder's step limit: never reported as a plain 'no liftoff';
+    # nor a root find that ended off the crossing
+    tol = 100 * _event_tolerance(y0.dtype)
+    off_crossing = lifted & (jnp.abs(_liftoff(t_lof, y_lof, args)) > tol)
+    step_limit = _step_limit(s1.result) | off_crossing
+    lifted = lifted & ~off_crossing
     # climb: start at liftoff (or, when there was none, at a harmless dummy time)
     t0_2 = jnp.where(lifted, t_lof, 0.0)
     y0_2 = jnp.where(lifted, y_lof, y0)
@@ -258,7 +277,8 @@ def simulate(aircraft, *, key=None, table=None, options: SolverOptions = SolverO
     (t2s, h2s), (y2s, hy2s) = _split(s2)
     y_scr = y2s[-1]
     screened = dfx.is_event(s2.result) & s2.event_mask[0]
-    step_limit = step_limit | (lifted & _step_limit(s2.result))
+    screen_off = screened & (jnp.abs(_screen(t2s[-1], y_scr, args2)) > tol)
+    step_limit = step_limit | (lifted & (_step_limit(s2.result) | screen_off))
     finite = jnp.all(jnp.isfinite(y_lof)) & (~lifted | jnp.all(jnp.isfinite(y_scr)))
     status = jnp.select(
         [~finite | (failed & ~jnp.all(jnp.isfinite(y_lof))), failed, porpoising, step_limit, ~lifted, ~screened],

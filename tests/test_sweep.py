@@ -288,3 +288,21 @@ def test_fewer_sections_are_close(aircraft):
     assert int(few.status) == LIFTED_OFF
     rel = abs(float(few.liftoff_distance) / float(ref.liftoff_distance) - 1)
     assert 0 < rel < 1e-3
+
+
+def test_skimming_exits_are_refined(aircraft):
+    """A tight pilot (K_θ × 1.8) under light noise: the step keel skims the surface before
+    liftoff and its height touches zero almost tangentially. Samples 10 and 34 of seed 3 made
+    Newton's root find fail (reported 'step limit reached'); with Levenberg-Marquardt both lift off
+    and the refined liftoff lies on the crossing (raw step height below 1e-8 m)."""
+    import equinox as eqx
+
+    from amphijax.hull import raw_step_height
+
+    tight = with_dvarv(eqx.tree_at(lambda a: a.pilot.pitch_gain, aircraft, aircraft.pilot.pitch_gain * 1.8), 0.025)
+    keys = sample_keys(3, 48)[np.array([10, 34])]
+    for k in keys:
+        r = amphijax.simulate(tight, key=k, options=SWEEP_OPTIONS)
+        assert int(r.status) == LIFTED_OFF, r.status_text
+        y, m = r.liftoff_state, tight.mass
+        assert abs(float(raw_step_height(tight.hull, m.cg_x, m.cg_z, y[1], y[4]))) < 1e-8
