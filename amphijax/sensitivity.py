@@ -3,8 +3,9 @@
 AD through the diffrax solve and through the root-found liftoff and screen events (implicit
 function theorem). With a handful of parameters forward mode (``jax.jacfwd``,
 ``diffrax.ForwardMode``) gives the whole Jacobian, every quantity against every parameter, in
-one pass, cheaper than reverse mode's one backward pass per quantity (benchmarks/grad_cost.py);
-``mode="reverse"`` (RecursiveCheckpointAdjoint) is the choice for many parameters.
+one pass (about 4.8x a takeoff for 7 parameters), where reverse mode needs one backward pass per
+quantity (about 4x each, benchmarks/grad_cost.py); ``mode="reverse"``
+(RecursiveCheckpointAdjoint) is the choice for many parameters.
 """
 
 import dataclasses

@@ -64,8 +64,8 @@ class SolverOptions(eqx.Module):
     sections: int = eqx.field(static=True, default=0)
     #: How the solve is differentiated: "reverse" (RecursiveCheckpointAdjoint with a checkpoint
     #: every step, for jax.grad / jacrev) or "forward" (diffrax.ForwardMode, for jax.jvp /
-    #: jacfwd). For a handful of design parameters forward mode is the cheaper full gradient
-    #: (benchmarks/grad_cost.py: 7 parameters, 3.7-4.0x a forward takeoff against 4.6-5.1x).
+    #: jacfwd). benchmarks/grad_cost.py, 7 parameters: reverse 4.0x a forward takeoff, forward
+    #: 4.8x (tight tolerances: 4.5x and 3.7x); forward mode gives every quantity in one pass.
     adjoint: str = eqx.field(static=True, default="reverse")
 
     def __check_init__(self):
