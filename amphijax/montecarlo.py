@@ -240,30 +240,25 @@ def histogram_figure(result: MonteCarloResult, path, title=""):
 # ----------------------------------------------------------------------------------------- CLI
 
 
-def _positive_int(name):
+def _int_at_least(name, lowest):
     def parse(text):
         try:
             x = int(text)
         except ValueError:
             raise argparse.ArgumentTypeError(f"{name} must be a whole number, got {text!r}") from None
-        if x < 1:
-            raise argparse.ArgumentTypeError(f"{name} must be >= 1, got {text!r}")
+        if x < lowest:
+            raise argparse.ArgumentTypeError(f"{name} must be >= {lowest}, got {text!r}")
         return x
 
     return parse
+
+
+def _positive_int(name):
+    return _int_at_least(name, 1)
 
 
 def _nonnegative_int(name):
-    def parse(text):
-        try:
-            x = int(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"{name} must be a whole number, got {text!r}") from None
-        if x < 0:
-            raise argparse.ArgumentTypeError(f"{name} must be >= 0, got {text!r}")
-        return x
-
-    return parse
+    return _int_at_least(name, 0)
 
 
 def _dvarv(text):
