@@ -47,6 +47,8 @@ SCHEMA: dict[str, dict[str, Field]] = {
         "afterbody_keel_angle_deg": F("float", "deg", lo=0, hi=20),
         "bow_curve_start_x_m": F("float", "m"),
         "draft_smoothing_m": F("float", "m", lo=1e-4, hi=0.05, required=False, default=2e-3),
+        "draft_kernel": F("str", choices=("ramp", "softplus"), required=False, default="ramp",
+                          doc="smoothing of section drafts: C³ polynomial ramp or softplus"),
         "quadrature_points": F("int", "", lo=8, hi=2000, required=False, default=48),
     },
     "hydrodynamics": {
@@ -113,6 +115,10 @@ SCHEMA: dict[str, dict[str, Field]] = {
         "throttle_reduce_time_s": F("float", "s", lo=0, open_lo=True),
         "throttle_reduced": F("float", "", lo=0, hi=1),
         "climb_pitch_deg": F("float", "deg", lo=-5, hi=20),
+        "speed_gain_per_mps": F("float", "1/(m/s)", lo=0, hi=10, required=False, default=0.0,
+                                doc="K_V, throttle per m/s of speed error; 0 flies the schedule alone"),
+        "speed_reference_time_s": F("array", "s", lo=0, min_length=2, required=False, default=[0.0, 60.0]),
+        "speed_reference_mps": F("array", "m/s", lo=0, min_length=2, required=False, default=[0.0, 0.0]),
     },
     "run": {
         "initial_speed_mps": F("float", "m/s", lo=0, open_lo=True, hi=100),
@@ -227,6 +233,13 @@ def _check_consistency(source, v):
     if np.any(np.diff(p["pitch_reference_speed_mps"]) <= 0):
         raise InputError(source, "[pilot] pitch_reference_speed_mps", p["pitch_reference_speed_mps"].tolist(),
                          "speeds must be strictly increasing", "sort the table by speed")
+    vt, vr = np.asarray(p["speed_reference_time_s"], float), np.asarray(p["speed_reference_mps"], float)
+    if vt.size != vr.size:
+        raise InputError(source, "[pilot] speed_reference_mps", vr.tolist(),
+                         "must have one value per time in speed_reference_time_s", "make the lists equal length")
+    if np.any(np.diff(vt) <= 0):
+        raise InputError(source, "[pilot] speed_reference_time_s", vt.tolist(),
+                         "times must be strictly increasing", "sort the table by time")
     if p["throttle_reduce_time_s"] <= p["throttle_ramp_time_s"]:
         raise InputError(source, "[pilot] throttle_reduce_time_s", p["throttle_reduce_time_s"],
                          "must come after throttle_ramp_time_s", "reduce power after the full-power ramp")
@@ -262,7 +275,7 @@ def build_aircraft(source: str, doc: dict) -> Aircraft:
         deadrise=a(np.radians(h["deadrise_deg"])), step_x=a(h["step_x_m"]), step_depth=a(h["step_depth_m"]),
         afterbody_keel_angle=a(np.radians(h["afterbody_keel_angle_deg"])),
         bow_curve_start_x=a(h["bow_curve_start_x_m"]), draft_smoothing=h["draft_smoothing_m"],
-        quadrature_points=h["quadrature_points"],
+        draft_kernel=h["draft_kernel"], quadrature_points=h["quadrature_points"],
     )
     hydro = HydroCoefficients(
         form_factor=a(hy["form_factor"]), bow_coefficient=a(np.radians(hy["bow_coefficient_deg"])),
@@ -295,6 +308,8 @@ def build_aircraft(source: str, doc: dict) -> Aircraft:
         reference_speed=a(pi["pitch_reference_speed_mps"]), reference_pitch=a(np.radians(pi["pitch_reference_deg"])),
         throttle_ramp_time=a(pi["throttle_ramp_time_s"]), throttle_reduce_time=a(pi["throttle_reduce_time_s"]),
         throttle_reduced=a(pi["throttle_reduced"]), climb_pitch=a(np.radians(pi["climb_pitch_deg"])),
+        speed_gain=a(pi["speed_gain_per_mps"]), speed_reference_time=a(np.asarray(pi["speed_reference_time_s"], float)),
+        speed_reference=a(np.asarray(pi["speed_reference_mps"], float)),
     )
     run = RunConditions(
         initial_speed=a(r["initial_speed_mps"]), initial_pitch=a(np.radians(r["initial_pitch_deg"])),
@@ -340,7 +355,8 @@ def aircraft_document(ac: Aircraft) -> dict:
         "hull": {"station_x_m": lst(h.station_x), "keel_z_m": lst(h.keel_z), "chine_half_beam_m": lst(h.chine_half_beam),
                  "deadrise_deg": degl(h.deadrise), "step_x_m": f(h.step_x), "step_depth_m": f(h.step_depth),
                  "afterbody_keel_angle_deg": deg(h.afterbody_keel_angle), "bow_curve_start_x_m": f(h.bow_curve_start_x),
-                 "draft_smoothing_m": h.draft_smoothing, "quadrature_points": h.quadrature_points},
+                 "draft_smoothing_m": h.draft_smoothing, "draft_kernel": h.draft_kernel,
+                 "quadrature_points": h.quadrature_points},
         "hydrodynamics": {"form_factor": f(hy.form_factor), "bow_coefficient_deg": deg(hy.bow_coefficient),
                           "pitch_damping_cmqw": f(hy.pitch_damping), "heave_damping": hy.heave_damping,
                           "hull_roughness_um": f(hy.hull_roughness) * 1e6, "wave_resistance_factor": f(hy.wave_factor),
@@ -364,7 +380,9 @@ def aircraft_document(ac: Aircraft) -> dict:
                   "cue_filter_rad_s": f(pi.cue_filter), "dvarv": f(pi.dvarv), "cue_noise_rate_hz": pi.cue_noise_rate,
                   "pitch_reference_speed_mps": lst(pi.reference_speed), "pitch_reference_deg": degl(pi.reference_pitch),
                   "throttle_ramp_time_s": f(pi.throttle_ramp_time), "throttle_reduce_time_s": f(pi.throttle_reduce_time),
-                  "throttle_reduced": f(pi.throttle_reduced), "climb_pitch_deg": deg(pi.climb_pitch)},
+                  "throttle_reduced": f(pi.throttle_reduced), "climb_pitch_deg": deg(pi.climb_pitch),
+                  "speed_gain_per_mps": f(pi.speed_gain), "speed_reference_time_s": lst(pi.speed_reference_time),
+                  "speed_reference_mps": lst(pi.speed_reference)},
         "run": {"initial_speed_mps": f(r.initial_speed), "initial_pitch_deg": deg(r.initial_pitch),
                 "end_time_s": r.end_time, "screen_height_m": f(r.screen_height)},
     }

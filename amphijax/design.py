@@ -66,6 +66,8 @@ PARAMETERS: dict[str, Parameter] = {
         _leaf("rate_gain", "-", "pilot", "rate_gain", lambda a: a.pilot.rate_gain, doc="K_q"),
         _leaf("pitch_integral_gain_per_s", "1/s", "pilot", "pitch_integral_gain_per_s", lambda a: a.pilot.integral_gain),
         _leaf("gain_reduction", "-", "pilot", "gain_reduction", lambda a: a.pilot.gain_reduction, doc="f"),
+        _leaf("speed_gain_per_mps", "1/(m/s)", "pilot", "speed_gain_per_mps", lambda a: a.pilot.speed_gain,
+              doc="K_V, the speed loop on the throttle"),
         _leaf("throttle_ramp_time_s", "s", "pilot", "throttle_ramp_time_s", lambda a: a.pilot.throttle_ramp_time),
         _leaf("thrust_scale", "-", "propulsion", "thrust_scale", lambda a: a.propulsion.thrust_scale),
         _leaf("idle_throttle", "-", "propulsion", "idle_throttle", lambda a: a.propulsion.idle_throttle),

@@ -14,7 +14,7 @@ from .aero import aero_forces
 from .constants import G, RHO_AIR, RHO_WATER
 from .hull import point_height
 from .hydro.forces import WaveTable, water_forces
-from .pilot import CueNoise, cue_input, elevator_command, neuromuscular_rates, pitch_reference, throttle_schedule
+from .pilot import CueNoise, cue_input, elevator_command, neuromuscular_rates, pitch_reference, throttle_command
 from .propulsion import engine_thrust
 from .smooth import smoothstep
 
@@ -75,7 +75,10 @@ def forces(t, y, args: TakeoffArgs) -> Forces:
     ref_water = pitch_reference(p, speed)
     ref = ref_water + blend * (p.climb_pitch - ref_water)
     elev = elevator_command(p, ref, y[CT], y[CQ], y[EI])
-    thr = throttle_schedule(p, ac.propulsion.idle_throttle, t)
+    # the speed cue: multiplicative noise as for θ and q, unfiltered (the neuromuscular model and
+    # the engine lag already low-pass the throttle)
+    speed_cue = cue_input(p, speed, args.noise(t)[2])
+    thr = throttle_command(p, ac.propulsion.idle_throttle, t, speed_cue)
     return Forces(forward=forward, up=up, moment=moment, water=water, lift=a.lift, drag=a.drag,
                   aero_moment=a.moment, thrust=thrust, elevator_cmd=elev, throttle_cmd=thr,
                   pitch_ref=ref, airspeed=speed, flight_path=gamma, thrust_line=phi)

@@ -3,7 +3,9 @@
 Wang et al. (2020) §4, Fig. 4 as reconstructed in MODEL.md §7 (after Hess & Marchesi 2009):
 δ_ec = G_n(s)·[δ_trim + f K_q (K_θ (θ_r − 𝒱(θ)) − 𝒱(q))], the elevator then lags with τ_e. The
 throttle follows the paper's account (ground idle to peak power by ~25 s, held through liftoff,
-reduced near the screen) through the same neuromuscular model and the engine lag (Eq. 24).
+reduced near the screen), plus the speed loop f K_V (V_r(t) − 𝒱(V)) of MODEL.md §7 (K_V = 0 flies
+the schedule alone, as the paper's pilot does), through the same neuromuscular model and the
+engine lag (Eq. 24).
 """
 
 import equinox as eqx
@@ -11,7 +13,7 @@ import jax.numpy as jnp
 import jax.random as jr
 from jaxtyping import Array, Float
 
-from .smooth import hermite_interp, safe_sqrt, sat, smoothstep
+from .smooth import hermite_interp, safe_sqrt, sat, smoothstep, soft_ramp
 
 Scalar = Float[Array, ""]
 
@@ -34,6 +36,9 @@ class Pilot(eqx.Module):
     throttle_reduce_time: Scalar  # start of the power reduction [s]
     throttle_reduced: Scalar  # reduced throttle [-]
     climb_pitch: Scalar  # pitch held after liftoff [rad]
+    speed_gain: Scalar  # K_V, throttle per m/s of speed error [1/(m/s)]
+    speed_reference_time: Float[Array, " m"]  # V_r(t) table times [s]
+    speed_reference: Float[Array, " m"]  # V_r(t), the planned speed [m/s]
     cue_noise_rate: float = eqx.field(static=True, default=20.0)  # noise samples per second [Hz]
 
 
@@ -47,6 +52,25 @@ def throttle_schedule(pilot: Pilot, idle, t):
     up = idle + (1.0 - idle) * smoothstep(t / pilot.throttle_ramp_time)
     down = smoothstep((t - pilot.throttle_reduce_time) / 2.0)
     return up + (pilot.throttle_reduced - 1.0) * down
+
+
+THROTTLE_STOP_WIDTH = 0.01  # the lever's smooth stops: exact in [0.01, 1], bounded to [0, 1.01]
+
+
+def throttle_command(pilot: Pilot, idle, t, speed_cue):
+    """Pilot's throttle output before the neuromuscular filter [-].
+
+    δ = schedule(t) + f K_V (V_r(t) − 𝒱(V)) (MODEL.md §7, the speed loop of Fig. 4 added to the
+    paper's throttle schedule), V_r(t) a C¹ table of the planned speed. The lever stops are
+    smooth C³ ramps (:func:`soft_ramp`) of width 0.01 placed so that every command inside
+    [0.01, 1] passes exactly: with K_V = 0 the schedule is flown unchanged, and the loop can still
+    push the lever 1 % past the peak-power stop (the bound is 1.01).
+    """
+    schedule = throttle_schedule(pilot, idle, t)
+    error = hermite_interp(t, pilot.speed_reference_time, pilot.speed_reference) - speed_cue
+    x = schedule + pilot.gain_reduction * pilot.speed_gain * error
+    w = THROTTLE_STOP_WIDTH
+    return x + soft_ramp(-x, w) - soft_ramp(x - 1.0 - w, w)
 
 
 def elevator_command(pilot: Pilot, pitch_ref, pitch_cue, rate_cue, error_integral):
@@ -69,13 +93,13 @@ def neuromuscular_rates(pilot: Pilot, command, y, ydot):
 
 
 class CueNoise(eqx.Module):
-    """Pre-sampled standard normals for the θ and q cues, linearly interpolated in time.
+    """Pre-sampled standard normals for the θ, q and V cues, linearly interpolated in time.
 
     Linear interpolation (not a zero-order hold) keeps the vector field continuous, so the
     adaptive step controller works (JAX_NOTES C.1); the knots are given to the controller.
     """
 
-    values: Float[Array, "n 2"]  # N(0, 1) samples
+    values: Float[Array, "n 3"]  # N(0, 1) samples: θ, q, V
     rate: float = eqx.field(static=True)  # [Hz]
 
     def __call__(self, t):
@@ -90,11 +114,16 @@ class CueNoise(eqx.Module):
 
 
 def sample_cue_noise(key, pilot: Pilot, end_time: float) -> CueNoise:
-    """One takeoff's cue noise; ``key=None`` gives glassy water (zeros)."""
+    """One takeoff's cue noise; ``key=None`` gives glassy water (zeros).
+
+    The θ and q columns come from ``key`` itself, the V column from ``fold_in(key, 1)``, so the
+    attitude noise of a sample is the same whether or not the speed loop is used.
+    """
     n = int(end_time * pilot.cue_noise_rate) + 2
     if key is None:
-        return CueNoise(values=jnp.zeros((n, 2)), rate=pilot.cue_noise_rate)
-    return CueNoise(values=jr.normal(key, (n, 2)), rate=pilot.cue_noise_rate)
+        return CueNoise(values=jnp.zeros((n, 3)), rate=pilot.cue_noise_rate)
+    values = jnp.concatenate([jr.normal(key, (n, 2)), jr.normal(jr.fold_in(key, 1), (n, 1))], axis=1)
+    return CueNoise(values=values, rate=pilot.cue_noise_rate)
 
 
 def cue_input(pilot: Pilot, signal, standard_normal):

@@ -24,7 +24,7 @@ QUANTITIES = (
     ("screen_distance_m", "m"),
 )
 DEFAULT_DESIGN = ("step_position_m", "deadrise_deg", "cg_x_m", "cg_z_m", "pitch_gain", "rate_gain",
-                  "pitch_integral_gain_per_s")
+                  "pitch_integral_gain_per_s", "speed_gain_per_mps")
 # Gradient checks need the discrete solve close to the exact one: tight tolerances.
 CHECK_OPTIONS = SolverOptions(rtol=1e-10, atol=1e-12, history_dt=0.0, max_steps=16384)
 

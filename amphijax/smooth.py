@@ -14,6 +14,25 @@ def soft_relu(x, width):
     return width * jax.nn.softplus(x / width)
 
 
+def soft_ramp(x, width):
+    """C³ piecewise-polynomial ``max(x, 0)``: exactly 0 for x <= -width, exactly x for x >= width.
+
+    The integral of the quintic smootherstep 6u⁵ − 15u⁴ + 10u³ (Ebert, Musgrave et al.,
+    *Texturing and Modeling*, 3rd ed. 2003, §2.1), scaled to [−width, width]:
+    2w·u⁴(u² − 3u + 2.5) with u = (x/w + 1)/2, so the slope rises from 0 to 1 with continuous
+    first, second and third derivatives. Value at x = 0: 0.15625·width (a softplus of the same
+    width gives 0.693·width). Why not a softplus for the hull sections: no exp or log (XLA's CPU
+    log1p made the 96-section buoyancy sum 60 % of a solver step; measured 1.65× faster takeoffs
+    in float32 and 1.8× in float64), and a dry section is exactly dry, so no buoyancy tail is left
+    on a hull in the air. Liftoff distance of the reference takeoff moved by 1.2e-6 m (see
+    ``tests/test_hull.py::test_ramp_and_softplus_sections_agree``).
+    """
+    u = jnp.clip(0.5 * (x / width + 1.0), 0.0, 1.0)
+    u2 = u * u
+    inner = 2.0 * width * u2 * u2 * (u2 - 3.0 * u + 2.5)
+    return jnp.where(x >= width, x, inner)
+
+
 def soft_clip(x, lo, hi, width):
     """Smooth ``clip(x, lo, hi)``, flat outside the interval."""
     return lo + soft_relu(x - lo, width) - soft_relu(x - hi, width)
@@ -77,7 +96,9 @@ def hermite_interp(x, xs, ys):
     slopes = jnp.concatenate([secant[:1], inner, secant[-1:]])
     slopes = slopes.at[0].set(0.0).at[-1].set(0.0)  # flat ends: C¹ continuation outside
     xc = jnp.clip(x, xs[0], xs[-1])
-    i = jnp.clip(jnp.searchsorted(xs, xc, side="right") - 1, 0, xs.shape[0] - 2)
+    # compare_all: one vectorised comparison against the (short) table; the default binary-search
+    # loop cost 4 % of a batched takeoff on the CPU (measured)
+    i = jnp.clip(jnp.searchsorted(xs, xc, side="right", method="compare_all") - 1, 0, xs.shape[0] - 2)
     t = (xc - xs[i]) / h[i]
     h00 = (1 + 2 * t) * (1 - t) ** 2
     h10 = t * (1 - t) ** 2

@@ -65,6 +65,11 @@ def soft_relu(x, w):
     return w * softplus(x / w)
 
 
+def soft_ramp(x, w):
+    u = np.clip(0.5 * (x / w + 1.0), 0.0, 1.0)
+    return np.where(x >= w, x, 2.0 * w * u**4 * (u * u - 3.0 * u + 2.5))
+
+
 def soft_step(x, w):
     return expit(x / w)
 
@@ -130,7 +135,7 @@ class NumpyTakeoff:
         self.station_x = np.asarray(h.station_x, float)
         self.step_x, self.step_depth = _f(h.step_x), _f(h.step_depth)
         self.after_angle, self.bow_x = _f(h.afterbody_keel_angle), _f(h.bow_curve_start_x)
-        self.draft_w = float(h.draft_smoothing)
+        self.draft_w, self.draft_kernel = float(h.draft_smoothing), h.draft_kernel
         keel = Hermite(self.station_x, h.keel_z)
         half = Hermite(self.station_x, h.chine_half_beam)
         dead = Hermite(self.station_x, h.deadrise)
@@ -177,11 +182,12 @@ class NumpyTakeoff:
         self.pil = {k: _f(getattr(p, k)) for k in (
             "pitch_gain", "integral_gain", "rate_gain", "gain_reduction", "elevator_trim", "elevator_limit",
             "elevator_lag", "nm_frequency", "nm_damping", "cue_filter", "dvarv", "throttle_ramp_time",
-            "throttle_reduce_time", "throttle_reduced", "climb_pitch")}
+            "throttle_reduce_time", "throttle_reduced", "climb_pitch", "speed_gain")}
         self.pref = Hermite(p.reference_speed, p.reference_pitch)
+        self.vref = Hermite(p.speed_reference_time, p.speed_reference)
         self.rate = float(p.cue_noise_rate)
         n_noise = int((ac.run.end_time + _sim.CLIMB_TIME) * self.rate) + 2
-        self.noise = np.zeros((n_noise, 2)) if noise_values is None else np.asarray(noise_values, float)
+        self.noise = np.zeros((n_noise, 3)) if noise_values is None else np.asarray(noise_values, float)
         self.noisy = noise_values is not None
         self.screen_height = _f(ac.run.screen_height)
         self.liftoff_time = math.inf
@@ -204,9 +210,10 @@ class NumpyTakeoff:
         hk = self.height(self.px, self.pkeel, h, th)
         depth = -hk / math.cos(th)
         w = self.draft_w
-        d = soft_relu(depth, w)
+        smooth = soft_ramp if self.draft_kernel == "ramp" else soft_relu
+        d = smooth(depth, w)
         c = self.phb * self.ptb
-        e = soft_relu(c - d, w)
+        e = smooth(c - d, w)
         mm = c - e
         area = 2.0 * self.phb * d - self.phb * c + e * e / self.ptb
         moment = self.phb * d * d - self.phb * mm * mm + 2.0 * mm**3 / (3.0 * self.ptb)
@@ -322,11 +329,14 @@ class NumpyTakeoff:
         loop = p["gain_reduction"] * p["rate_gain"] * (p["pitch_gain"] * err - rate_cue)
         return sat(p["elevator_trim"] + loop, p["elevator_limit"])
 
-    def throttle(self, t):
+    def throttle(self, t, speed):
         p = self.pil
         idle = self.prop["idle_throttle"]
         up = idle + (1.0 - idle) * smoothstep(t / p["throttle_ramp_time"])
-        return up + (p["throttle_reduced"] - 1.0) * smoothstep((t - p["throttle_reduce_time"]) / 2.0)
+        sched = up + (p["throttle_reduced"] - 1.0) * smoothstep((t - p["throttle_reduce_time"]) / 2.0)
+        x = sched + p["gain_reduction"] * p["speed_gain"] * (float(self.vref(t)) - self.cue(speed, self.noise_at(t)[2]))
+        w = 0.01
+        return float(x + soft_ramp(-x, w) - soft_ramp(x - 1.0 - w, w))
 
     def noise_at(self, t):
         s = t * self.rate
@@ -355,7 +365,7 @@ class NumpyTakeoff:
         blend = smoothstep((t - self.liftoff_time) / 3.0)
         ref_w = float(self.pref(speed))
         ref = ref_w + blend * (self.pil["climb_pitch"] - ref_w)
-        return fwd, up, mom, ref, self.elevator_command(ref, y[12], y[13], y[14]), self.throttle(t)
+        return fwd, up, mom, ref, self.elevator_command(ref, y[12], y[13], y[14]), self.throttle(t, speed)
 
     def rhs(self, t, y):
         fwd, up, mom, ref, elev, thr = self.forces(t, y)

@@ -2,7 +2,8 @@
 
 For each parameter of amphijax.sensitivity.DEFAULT_DESIGN, 41 takeoffs (one jit(vmap) call)
 from 0.9× to 1.1× the reference value (±10 % of the value, or ±0.1 m / ±1 unit where the
-reference is 0), with the AD gradient at every point. Reports the liftoff distance's range, the
+reference is 0; ±0.02 for the speed gain K_V, whose reference 0 flies the throttle schedule and
+whose useful values are a few hundredths), with the AD gradient at every point. Reports the liftoff distance's range, the
 roughness of its second difference (std of the third difference over the mean |second
 difference|: ≈ 0 for a smooth curve, ≈ 2 for pure noise) and the largest mismatch between the
 finite-difference slope and the AD gradient. Writes out/smoothness/scan.png and
@@ -38,12 +39,13 @@ from amphijax.design import DesignView  # noqa: E402
 from amphijax.sensitivity import DEFAULT_DESIGN  # noqa: E402
 
 OPTIONS = SolverOptions(rtol=1e-9, atol=1e-11, history_dt=0.0)
+ZERO_HALF_WIDTH = {"speed_gain_per_mps": 0.02}  # scan half-widths of parameters whose reference is 0
 
 
 def scan(ac, name, points):
     view = DesignView([name])
     v0 = float(view.values(ac)[0])
-    half = 0.1 * abs(v0) if v0 != 0 else (0.1 if name.endswith("_m") else 1.0)
+    half = 0.1 * abs(v0) if v0 != 0 else ZERO_HALF_WIDTH.get(name, 0.1 if name.endswith("_m") else 1.0)
     grid = np.linspace(v0 - half, v0 + half, points)
 
     def one(v):

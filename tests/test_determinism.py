@@ -1,10 +1,13 @@
 """Determinism: the same inputs and seed give the same takeoffs whatever the batch size, the
 chunking or the number of devices (per-sample keys from fold_in(seed, index)).
 
-Known limit: the same batch composition is bit-identical, but a different grouping (here the
-2-device split against one batch of 4) differs in the last digits (≈1e-11 relative): under vmap
-the event's Newton root find iterates until every element of the batch has converged, so an
-element's refined liftoff time depends on its companions. The test pins that bound."""
+Known limit: the same batch composition is bit-identical, but a different grouping (a batch of
+4 against two of 2, or the 2-device split) differs in the last digits (≈1e-11 relative): under
+vmap the event's root find iterates until every element of the batch has converged, so an
+element's refined liftoff time depends on its companions, and the hull quadrature is one dot
+product whose CPU kernel sums in an order that depends on the batch width. The tests pin that
+bound; ``amphijax.sweep`` feeds every batch through one fixed width (``lanes``), which is why its
+results are bit-identical over batch size, chunking and devices (tests/test_sweep.py)."""
 
 import equinox as eqx
 import jax
@@ -40,7 +43,9 @@ def test_batch_size_and_chunks(setup):
     ac, keys, batch = setup
     whole = np.asarray(batch(ac, keys))
     chunks = np.concatenate([np.asarray(batch(ac, keys[i:i + 2])) for i in range(0, N, 2)])
-    assert np.array_equal(whole, chunks)
+    np.testing.assert_allclose(chunks, whole, rtol=1e-9, atol=0)
+    again = np.concatenate([np.asarray(batch(ac, keys[i:i + 2])) for i in range(0, N, 2)])
+    assert np.array_equal(chunks, again)  # the same grouping: bit for bit
     assert len(set(whole.tolist())) == N  # the noise really differs between samples
 
 

@@ -25,6 +25,7 @@ from amphijax.hull import (  # noqa: E402
     hydrostatics,
     section_area_and_moment,
 )
+from amphijax.smooth import soft_ramp, soft_relu  # noqa: E402
 
 # ---------------------------------------------------------------- prismatic V-hull
 X_STERN, X_BOW = -9.0, 11.0  # [m]
@@ -37,8 +38,9 @@ X_CG, Z_CG = 0.7, 1.3  # [m]
 def prism(n_quad=400, smoothing=1e-5):
     """A 20 m prismatic V-hull, keel at z = 0, no step rise: one prism split at x = 0.
 
-    The default 10 µm draft smoothing makes the softplus bias negligible (e^(−d/w)), so the
-    comparison below tests the section geometry and the Gauss-Legendre quadrature alone.
+    The 10 µm draft smoothing makes the smoothing bias nil (the ramp is exact beyond 10 µm, a
+    softplus off by e^(−d/w)), so the comparison below tests the section geometry and the
+    Gauss-Legendre quadrature alone.
     """
     n = 11
     return Hull(
@@ -104,23 +106,59 @@ def exact_hydrostatics(altitude, pitch):
     return vol, RHO_WATER * G * mom
 
 
-def test_section_area_and_moment_matches_triangle_rectangle():
+@pytest.mark.parametrize("kernel", ["ramp", "softplus"])
+def test_section_area_and_moment_matches_triangle_rectangle(kernel):
     """section_area_and_moment equals the exact V-section area and first moment about the keel
     (triangle d²/tanβ below the chine, triangle + rectangle above it) to 1e-9 relative, for
-    drafts from 5 cm to 4× the chine height, at three deadrise angles; 0 for negative depth."""
-    width = 1e-5  # softplus width far below every draft tested: its bias is e^(-d/w), nil
-    f = jax.jit(section_area_and_moment)
+    drafts from 5 cm to 4× the chine height, at three deadrise angles; 0 for negative depth.
+    With the 2 mm default width the ramp is exact (1e-12) once draft and unfilled V are > 2 mm."""
+    width = 1e-5  # smoothing width far below every draft tested: ramp exact, softplus e^(-d/w)
+    f = jax.jit(section_area_and_moment, static_argnums=4)
     worst = 0.0
     for beta_deg in (10.0, 22.0, 35.0):
         beta = np.radians(beta_deg)
         c = HALF_BEAM * np.tan(beta)
         for d in np.concatenate([np.linspace(0.05, 0.95, 7) * c, np.linspace(1.05, 4.0, 7) * c]):
-            a, m = f(d, HALF_BEAM, np.tan(beta), width)
+            a, m = f(d, HALF_BEAM, np.tan(beta), width, kernel)
             a_ex, m_ex = exact_section(d, HALF_BEAM, beta)
             worst = max(worst, abs(float(a) / a_ex - 1.0), abs(float(m) / m_ex - 1.0))
+            if kernel == "ramp" and abs(d - c) > 2e-3:
+                a2, m2 = f(d, HALF_BEAM, np.tan(beta), 2e-3, kernel)
+                assert abs(float(a2) / a_ex - 1.0) < 1e-12 and abs(float(m2) / m_ex - 1.0) < 1e-12
     assert worst < 1e-9, worst
-    a, m = f(-0.3, HALF_BEAM, np.tan(DEADRISE), width)
+    a, m = f(-0.3, HALF_BEAM, np.tan(DEADRISE), width, kernel)
     assert abs(float(a)) < 1e-12 and abs(float(m)) < 1e-12
+    if kernel == "ramp":  # exactly dry, not merely small
+        a, m = f(-2.1e-3, HALF_BEAM, np.tan(DEADRISE), 2e-3, kernel)
+        assert float(a) == 0.0 and float(m) == 0.0
+
+
+def test_soft_ramp_is_c3_and_exact_outside_its_width():
+    """soft_ramp(x, w): exactly 0 for x <= -w and x for x >= w; value 0.15625 w at 0; its first
+    three derivatives (by AD) are continuous at ±w (jumps < 1e-9 of their scale), the slope
+    lies in [0, 1] and rises monotonically; above the softplus of the same width nowhere by more
+    than w·ln 2."""
+    w = 2e-3
+    f = lambda x: soft_ramp(x, w)  # noqa: E731
+    d1 = jax.grad(f)
+    d2 = jax.grad(d1)
+    d3 = jax.grad(d2)
+    xs = jnp.linspace(-3 * w, 3 * w, 601)
+    y = jax.vmap(f)(xs)
+    assert np.all(np.asarray(y)[np.asarray(xs) <= -w] == 0.0)
+    above = np.asarray(xs) >= w
+    assert np.all(np.asarray(y)[above] == np.asarray(xs)[above])
+    assert abs(float(f(0.0)) - 0.15625 * w) < 1e-15
+    eps = 1e-12
+    for x0 in (-w, w):
+        for k, g in enumerate((d1, d2, d3), start=1):
+            scale = w ** (1 - k)
+            jump = abs(float(g(x0 - eps * w)) - float(g(x0 + eps * w)))
+            assert jump < 1e-6 * scale, (x0, k, jump)  # continuity at the joins
+    slope = np.asarray(jax.vmap(d1)(xs))
+    assert np.all(slope >= 0.0) and np.all(slope <= 1.0) and np.all(np.diff(slope) >= -1e-15)
+    gap = np.asarray(jax.vmap(lambda x: soft_relu(x, w) - soft_ramp(x, w))(xs))
+    assert np.all(gap >= -1e-15) and np.max(gap) <= w * np.log(2.0) + 1e-15
 
 
 # 10 drafts at the CG station (from deep below the chine to 4.5× above it) × 5 trims; at 3°,
@@ -263,13 +301,18 @@ def test_dry_hull_zero_with_finite_gradients(ref_ac):
     assert all(np.max(np.abs(np.asarray(x))) < 1e-6 for x in leaves)
 
 
-def test_smoothing_bias_at_rest(ref_ac, rest):
-    """The softplus draft smoothing biases the rest volume by < 1e-6 relative: 2 mm vs 0.2 mm
-    width differ by 7.2e-9 relative at the rest attitude (measured)."""
+@pytest.mark.parametrize("kernel", ["ramp", "softplus"])
+def test_smoothing_bias_at_rest(ref_ac, rest, kernel):
+    """The draft smoothing biases the rest volume by < 1e-6 relative: 2 mm vs 0.2 mm width
+    differ by 7.2e-9 relative at the rest attitude with the softplus (measured), and the two
+    kernels at 2 mm by < 1e-3 (the softplus adds about 1 mm of draft over the waterplane)."""
     hull, m = ref_ac.hull, ref_ac.mass
     vols = []
     for w in (2e-3, 2e-4):
-        h = dataclasses.replace(hull, draft_smoothing=w)
+        h = dataclasses.replace(hull, draft_smoothing=w, draft_kernel=kernel)
         vols.append(float(hydrostatics(h, m.cg_x, m.cg_z, rest.altitude, rest.pitch).volume))
     rel = abs(vols[0] / vols[1] - 1.0)
     assert rel < 1e-6, rel
+    other = dataclasses.replace(hull, draft_kernel="softplus" if kernel == "ramp" else "ramp")
+    v_other = float(hydrostatics(other, m.cg_x, m.cg_z, rest.altitude, rest.pitch).volume)
+    assert abs(v_other / vols[0] - 1.0) < 1e-3

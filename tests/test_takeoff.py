@@ -14,8 +14,9 @@ from amphijax.constants import G
 from amphijax.dynamics import CQ, CT, DE, DP, N_STATES, NE, NP, PL1, PL2, TH, VX, VZ, H, Q, TakeoffArgs, forces, vector_field
 from amphijax.hull import hull_points
 from amphijax.indicators import flight_test
-from amphijax.pilot import Pilot, neuromuscular_rates, sample_cue_noise
+from amphijax.pilot import Pilot, neuromuscular_rates, sample_cue_noise, throttle_command, throttle_schedule
 from amphijax.simulate import LIFTED_OFF, NO_LIFTOFF, STATUS, rest_wave_table
+from amphijax.smooth import hermite_interp
 
 
 @pytest.fixture(scope="module")
@@ -119,6 +120,27 @@ def test_neuromuscular_frequency_response():
     assert abs(abs(100.0 / (-100 + 14.14j * 10 + 100))) == pytest.approx(1 / 1.414, rel=1e-12)
 
 
+def test_speed_loop_on_the_throttle(aircraft):
+    """δ = schedule + f K_V (V_r(t) − 𝒱(V)) (MODEL.md §7): with K_V = 0 the schedule exactly, at
+    every time and speed; with K_V > 0 slower than planned means more throttle, the slope in the
+    speed cue is −f K_V inside the stops, and the command stays within [0, 1.01] for any error."""
+    p, idle = aircraft.pilot, aircraft.propulsion.idle_throttle
+    ts = jnp.linspace(0.0, 45.0, 91)
+    for v in (0.0, 20.0, 80.0):
+        a = jax.vmap(lambda t: throttle_command(p, idle, t, v))(ts)  # noqa: B023
+        b = jax.vmap(lambda t: throttle_schedule(p, idle, t))(ts)
+        assert np.array_equal(np.asarray(a), np.asarray(b)), v
+    loop = eqx.tree_at(lambda q: q.speed_gain, p, jnp.asarray(0.05))
+    t = 10.0  # mid-ramp: the schedule is well inside the stops
+    v_plan = float(hermite_interp(t, p.speed_reference_time, p.speed_reference))
+    slow, fast = throttle_command(loop, idle, t, v_plan - 3.0), throttle_command(loop, idle, t, v_plan + 3.0)
+    assert float(slow) > float(throttle_schedule(p, idle, t)) > float(fast)
+    slope = jax.grad(lambda v: throttle_command(loop, idle, t, v))(v_plan)
+    assert abs(float(slope) + float(p.gain_reduction) * 0.05) < 1e-12
+    extreme = jax.vmap(lambda v: throttle_command(loop, idle, t, v))(jnp.linspace(-500.0, 500.0, 2001))
+    assert float(extreme.min()) >= 0.0 and float(extreme.max()) <= 1.01 + 1e-12
+
+
 def test_reference_takeoff_reproduces_flight_test(reference_run):
     """The reference aircraft's takeoff against the flight test of Wang et al. (2020) §5.
 
@@ -160,15 +182,21 @@ def test_half_thrust_reports_no_liftoff(aircraft):
 
 
 def test_draft_smoothing_bias_on_liftoff_distance(aircraft):
-    """The 2 mm softplus on drafts (MODEL.md part 1) biases the liftoff distance by < 0.1 %:
-    compared with a 0.5 mm width, everything else equal."""
+    """The 2 mm draft smoothing (MODEL.md part 1) biases the liftoff distance by < 0.1 %:
+    compared with a 0.5 mm width, everything else equal. The default C³ ramp and MODEL.md's
+    softplus give the same takeoff: liftoff distances within 1e-7 relative (measured 1.7e-9)."""
     import dataclasses
 
     table = rest_wave_table(aircraft)
     opts = SolverOptions(history_dt=0.0)
-    sharp = eqx.tree_at(lambda a: a.hull, aircraft, dataclasses.replace(aircraft.hull, draft_smoothing=5e-4))
+    hull = aircraft.hull
+    sharp = eqx.tree_at(lambda a: a.hull, aircraft, dataclasses.replace(hull, draft_smoothing=5e-4))
+    soft = eqx.tree_at(lambda a: a.hull, aircraft, dataclasses.replace(hull, draft_kernel="softplus"))
     run = eqx.filter_jit(lambda ac: simulate(ac, table=table, options=opts))
-    a, b = run(aircraft), run(sharp)
-    assert int(a.status) == LIFTED_OFF and int(b.status) == LIFTED_OFF
+    a, b, c = run(aircraft), run(sharp), run(soft)
+    assert hull.draft_kernel == "ramp"
+    assert all(int(r.status) == LIFTED_OFF for r in (a, b, c))
     bias = abs(float(a.liftoff_distance) - float(b.liftoff_distance)) / float(b.liftoff_distance)
     assert bias < 1e-3, bias
+    kernels = abs(float(a.liftoff_distance) / float(c.liftoff_distance) - 1.0)
+    assert kernels < 1e-7, kernels

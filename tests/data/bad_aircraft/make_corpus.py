@@ -171,6 +171,12 @@ CASES = {
     # pilot and run
     "pitch_reference_length_mismatch": (resize("pitch_reference_deg", range(9)),
                                         ["[pilot] pitch_reference_deg", "one value per speed", "equal length"]),
+    "speed_reference_times_not_increasing": (sub(r"\[0\.0, 33\.1, 38\.4\]", "[0.0, 38.4, 33.1]"),
+                                             ["[pilot] speed_reference_time_s", "strictly increasing", "sort"]),
+    "speed_reference_length_mismatch": (sub(r"\[8\.1, 49\.8, 55\.1\]", "[8.1, 49.8]"),
+                                        ["[pilot] speed_reference_mps", "one value per time", "equal length"]),
+    "speed_gain_negative": (sub(r"speed_gain_per_mps = 0\.0", "speed_gain_per_mps = -0.05"),
+                            ["[pilot] speed_gain_per_mps", "-0.05"]),
     "pitch_reference_speeds_not_increasing": (sub(r"16\.0, 19\.0,", "19.0, 16.0,"),
                                               ["[pilot] pitch_reference_speed_mps", "strictly increasing", "sort"]),
     "throttle_reduce_before_ramp": (set_key("throttle_reduce_time_s", "20.0"),
