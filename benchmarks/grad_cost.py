@@ -1,11 +1,11 @@
 """Cost of one full design gradient against one forward takeoff (float64).
 
 The gradient of the liftoff distance with respect to every design parameter of
-amphijax.sensitivity.DEFAULT_DESIGN (7), with its value, against the forward takeoff alone, all
+amphijax.sensitivity.DEFAULT_DESIGN (8), with its value, against the forward takeoff alone, all
 jitted and warm, in both AD modes: reverse (jax.value_and_grad, RecursiveCheckpointAdjoint with
 a checkpoint per step) and forward (jax.jacfwd, diffrax.ForwardMode: the mode
 amphijax.sensitivity.design_jacobian uses). ``grad_cost_ratio`` is the cheaper of the two (measured:
-reverse 4.0x, forward 4.8x at 7 parameters); both are saved. Writes benchmarks/results/grad_cost.json.
+reverse 4.0x, forward 4.5x at 8 parameters); both are saved. Writes benchmarks/results/grad_cost.json.
 """
 
 import dataclasses
