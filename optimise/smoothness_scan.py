@@ -63,7 +63,19 @@ def scan(ac, name, points):
     slope_err = float(np.max(np.abs(fd - grads[1:-1])) / max(np.max(np.abs(grads)), 1e-300))
     return {"grid": grid.tolist(), "liftoff_distance_m": values.tolist(), "gradient": grads.tolist(),
             "range_m": [float(values.min()), float(values.max())], "second_difference_roughness": roughness,
-            "fd_vs_ad_slope_max_rel": slope_err}
+            "fd_vs_ad_slope_max_rel": slope_err, **unexplained_change(grid, values, grads)}
+
+
+def unexplained_change(grid, values, grads):
+    """Step detector: the change of the value over each interval that its AD gradients do not
+    account for, |Δv − h·(g_i + g_{i+1})/2| [m]. For a smooth curve it is the trapezoid rule's
+    error h³·|v‴|/12 (small unless a bend is sharper than the spacing); a step adds its full
+    height, which no gradient sees. Reports the largest, where it is, and the median."""
+    h = grid[1] - grid[0]
+    miss = np.abs(np.diff(values) - h * 0.5 * (grads[1:] + grads[:-1]))
+    i = int(np.argmax(miss))
+    return {"unexplained_change_max_m": float(miss[i]), "unexplained_change_at": [float(grid[i]), float(grid[i + 1])],
+            "unexplained_change_median_m": float(np.median(miss))}
 
 
 def zoom(ac, name, lo, hi, points):
@@ -97,7 +109,7 @@ def zoom(ac, name, lo, hi, points):
             "gradient": grads.tolist(), "step_skim_max_m": skims.tolist(), "spacing": float(h),
             "fd_vs_ad_median_rel": float(np.median(err)), "fd_vs_ad_max_rel": float(err.max()),
             "largest_jump_over_slope_h": float(np.max(np.abs(np.diff(values)) / (np.abs(grads[:-1]) * h + 1e-9))),
-            "slope_range": [float(grads.min()), float(grads.max())]}
+            "slope_range": [float(grads.min()), float(grads.max())], **unexplained_change(grid, values, grads)}
 
 
 def main(argv=None):
@@ -114,7 +126,8 @@ def main(argv=None):
         z = zoom(ac, args.zoom[0], float(args.zoom[1]), float(args.zoom[2]), args.points or 31)
         print(f"{z['parameter']}: spacing {z['spacing']:.3g}; slope {z['slope_range'][0]:.4g}..{z['slope_range'][1]:.4g} "
               f"m per unit; AD vs central FD: median {z['fd_vs_ad_median_rel']:.2e}, max {z['fd_vs_ad_max_rel']:.2e} "
-              f"(of the largest |slope|)")
+              f"(of the largest |slope|); change not explained by the gradients: max {z['unexplained_change_max_m']:.2e} m "
+              f"at {z['unexplained_change_at'][0]:.6g}..{z['unexplained_change_at'][1]:.6g}")
         for g, v, d, k in zip(z["grid"], z["liftoff_distance_m"], z["gradient"], z["step_skim_max_m"]):
             print(f"  {g:12.6g}  liftoff {v:10.4f} m  slope {d:10.4g}  step keel's highest point in the 4 s before "
                   f"liftoff {1e3 * k:+7.3f} mm")
@@ -127,7 +140,9 @@ def main(argv=None):
         r = scan(ac, name, args.points)
         results[name] = r
         print(f"{name:28s} distance {r['range_m'][0]:8.2f}..{r['range_m'][1]:8.2f} m   "
-              f"roughness {r['second_difference_roughness']:.2e}   FD-vs-AD slope {r['fd_vs_ad_slope_max_rel']:.2e}")
+              f"roughness {r['second_difference_roughness']:.2e}   FD-vs-AD slope {r['fd_vs_ad_slope_max_rel']:.2e}   "
+              f"unexplained change {r['unexplained_change_max_m']:.2e} m at {r['unexplained_change_at'][0]:.5g}.."
+              f"{r['unexplained_change_at'][1]:.5g} (median {r['unexplained_change_median_m']:.1e})")
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     import matplotlib

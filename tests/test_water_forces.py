@@ -410,3 +410,25 @@ def test_wave_rise_is_c1_at_one():
     assert abs(float(grad(1.0 - d)) - 1.0) < 1e-6 and abs(float(grad(1.0 + d)) - 1.0) < 1e-12
     # the branches themselves (below: Savitsky's growth 1.6 at λ = 0; above: a constant rise)
     assert abs(float(grad(0.0)) - 1.6) < 1e-12 and abs(float(planing.wave_rise(3.0)) - 3.3) < 1e-12
+
+
+def test_waterline_length_is_exact_for_a_straight_keel_and_continuous():
+    """waterline_length: exact for a depth linear in x (wet part 4.3 m and 5 m + 10δ of a 10 m
+    hull, crossings inside and on a station); on the reference hull, the rest wave table's
+    length changes by less than 1 mm when the CG height moves by 1 mm (it moved in 0.6 m jumps
+    when wet stations were counted)."""
+    from amphijax.design import DesignView
+    from amphijax.hydro.forces import waterline_length
+
+    x = jnp.linspace(0.0, 10.0, 11)
+    assert abs(float(waterline_length(x, 0.43 - 0.1 * x)) - 4.3) < 1e-12
+    for delta in (0.0, 1e-4, 3e-3):
+        assert abs(float(waterline_length(x, 0.5 - 0.1 * x + delta)) - (5.0 + 10.0 * delta)) < 1e-12
+    assert float(waterline_length(x, -1.0 - 0.0 * x)) == 0.0
+    assert abs(float(waterline_length(x, 1.0 + 0.0 * x)) - 10.0) < 1e-12
+    aircraft = load_aircraft("ag600-class")
+    view = DesignView(["cg_z_m"])
+    v0 = float(view.values(aircraft)[0])
+    length = jax.jit(jax.vmap(lambda v: rest_wave_table(view.apply(aircraft, v[None])).length))
+    lengths = np.asarray(length(jnp.asarray(v0 + np.arange(0.30, 0.34, 0.001))))
+    assert np.max(np.abs(np.diff(lengths))) < 1e-3, np.diff(lengths)

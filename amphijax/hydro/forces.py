@@ -57,6 +57,24 @@ class WaveTable(eqx.Module):
         return cw * 0.5 * rho * speed * speed * self.area * fade
 
 
+def waterline_length(x, depth):
+    """Length of the hull's wet part [m]: the stations' keel depth taken piecewise linear in x,
+    each interval contributes the share where the depth is positive.
+
+    Continuous in the attitude and the offsets, so the wave table (and through it every takeoff)
+    is continuous in the design; counting wet stations instead moved the length in jumps of one
+    station spacing (0.6 m on the reference hull), which put 0.1 m steps into liftoff distance
+    against CG height and deadrise (``optimise/smoothness_scan.py``).
+    """
+    d0, d1 = depth[:-1], depth[1:]
+    pos0, pos1 = jnp.maximum(d0, 0.0), jnp.maximum(d1, 0.0)
+    span = jnp.abs(d0) + jnp.abs(d1)
+    # wet share of each interval: 1 if both ends are wet, 0 if both are dry, the linear crossing between
+    share = jnp.where(span > 0, (pos0 + pos1) / jnp.where(span > 0, span, 1.0), 0.0)
+    share = jnp.where((d0 > 0) & (d1 > 0), 1.0, share)
+    return jnp.sum(share * jnp.diff(x))
+
+
 def wave_table(hull: Hull, x_cg, z_cg, altitude, pitch, *, rho=RHO_WATER, g=G, nx=61, nz=16, n_angle=192) -> WaveTable:
     """Build the Michell table once per hull at its rest attitude (differentiable in the offsets).
 
@@ -80,8 +98,7 @@ def wave_table(hull: Hull, x_cg, z_cg, altitude, pitch, *, rho=RHO_WATER, g=G, n
     c = hb * tb
     girth = 2.0 * (soft_min(d, c, 2e-3) * jnp.sqrt(1.0 + 1.0 / tb**2) + soft_relu(d - c, 2e-3))
     area = jnp.trapezoid(girth, x)
-    wet = depth > 0
-    length = jnp.max(jnp.where(wet, x, x[0])) - jnp.min(jnp.where(wet, x, x[-1]))  # waterline length
+    length = waterline_length(x, depth)
     speeds = jnp.asarray(WAVE_FROUDE) * jnp.sqrt(g * length)
 
     def coefficient(v):
