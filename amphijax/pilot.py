@@ -63,8 +63,9 @@ def throttle_command(pilot: Pilot, idle, t, speed_cue):
     δ = schedule(t) + f K_V (V_r(t) − 𝒱(V)) (MODEL.md §7, the speed loop of Fig. 4 added to the
     paper's throttle schedule), V_r(t) a C¹ table of the planned speed. The lever stops are
     smooth C³ ramps (:func:`soft_ramp`) of width 0.01 placed so that every command inside
-    [0.01, 1] passes exactly: with K_V = 0 the schedule is flown unchanged, and the loop can still
-    push the lever 1 % past the peak-power stop (the bound is 1.01).
+    [0.01, 1] passes exactly: with K_V = 0 a schedule whose idle and reduced settings are at
+    least 0.01 is flown unchanged, and the loop can still push the lever 1 % past the peak-power
+    stop (the bound is 1.01).
     """
     schedule = throttle_schedule(pilot, idle, t)
     error = hermite_interp(t, pilot.speed_reference_time, pilot.speed_reference) - speed_cue

@@ -23,9 +23,10 @@ def soft_ramp(x, width):
     first, second and third derivatives. Value at x = 0: 0.15625·width (a softplus of the same
     width gives 0.693·width). Why not a softplus for the hull sections: no exp or log (XLA's CPU
     log1p made the 96-section buoyancy sum 60 % of a solver step; measured 1.65× faster takeoffs
-    in float32 and 1.8× in float64), and a dry section is exactly dry, so no buoyancy tail is left
-    on a hull in the air. Liftoff distance of the reference takeoff moved by 1.2e-6 m (see
-    ``tests/test_hull.py::test_ramp_and_softplus_sections_agree``).
+    in float32 and 1.8× in float64), and a section more than ``width`` clear of the water is dry
+    to round-off (when its chine height exceeds ``width``), so no buoyancy tail is left on a hull
+    in the air. Liftoff distance of the reference takeoff moved by 1.2e-6 m (see
+    ``tests/test_takeoff.py::test_draft_smoothing_bias_on_liftoff_distance``).
     """
     u = jnp.clip(0.5 * (x / width + 1.0), 0.0, 1.0)
     u2 = u * u

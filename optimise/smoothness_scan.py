@@ -2,8 +2,8 @@
 
 For each parameter of amphijax.sensitivity.DEFAULT_DESIGN, 41 takeoffs (one jit(vmap) call)
 from 0.9× to 1.1× the reference value (±10 % of the value, or ±0.1 m / ±1 unit where the
-reference is 0; ±0.02 for the speed gain K_V, whose reference 0 flies the throttle schedule and
-whose useful values are a few hundredths), with the AD gradient at every point. Reports the liftoff distance's range, the
+reference is 0; 0 to 0.04 for the speed gain K_V, whose reference 0 flies the throttle schedule,
+whose useful values are a few hundredths and which must not be negative), with the AD gradient at every point. Reports the liftoff distance's range, the
 roughness of its second difference (std of the third difference over the mean |second
 difference|: ≈ 0 for a smooth curve, ≈ 2 for pure noise) and the largest mismatch between the
 finite-difference slope and the AD gradient. Writes out/smoothness/scan.png and
@@ -39,14 +39,15 @@ from amphijax.design import DesignView  # noqa: E402
 from amphijax.sensitivity import DEFAULT_DESIGN  # noqa: E402
 
 OPTIONS = SolverOptions(rtol=1e-9, atol=1e-11, history_dt=0.0)
-ZERO_HALF_WIDTH = {"speed_gain_per_mps": 0.02}  # scan half-widths of parameters whose reference is 0
+ZERO_RANGE = {"speed_gain_per_mps": (0.0, 0.04)}  # scan ranges of parameters whose reference is 0
 
 
 def scan(ac, name, points):
     view = DesignView([name])
     v0 = float(view.values(ac)[0])
-    half = 0.1 * abs(v0) if v0 != 0 else ZERO_HALF_WIDTH.get(name, 0.1 if name.endswith("_m") else 1.0)
-    grid = np.linspace(v0 - half, v0 + half, points)
+    half = 0.1 * abs(v0) if v0 != 0 else (0.1 if name.endswith("_m") else 1.0)
+    lo, hi = ZERO_RANGE.get(name, (v0 - half, v0 + half)) if v0 == 0 else (v0 - half, v0 + half)
+    grid = np.linspace(lo, hi, points)
 
     def one(v):
         f = lambda u: simulate(view.apply(ac, u[None]), options=OPTIONS).liftoff_distance  # noqa: E731

@@ -135,7 +135,7 @@ def test_section_area_and_moment_matches_triangle_rectangle(kernel):
 
 def test_soft_ramp_is_c3_and_exact_outside_its_width():
     """soft_ramp(x, w): exactly 0 for x <= -w and x for x >= w; value 0.15625 w at 0; its first
-    three derivatives (by AD) are continuous at ±w (jumps < 1e-9 of their scale), the slope
+    three derivatives (by AD) are continuous at ±w (jumps < 1e-6 of their scale), the slope
     lies in [0, 1] and rises monotonically; above the softplus of the same width nowhere by more
     than w·ln 2."""
     w = 2e-3

@@ -141,6 +141,30 @@ def test_speed_loop_on_the_throttle(aircraft):
     assert float(extreme.min()) >= 0.0 and float(extreme.max()) <= 1.01 + 1e-12
 
 
+def test_speed_cue_noise_reaches_the_throttle(aircraft):
+    """The vector field feeds the V column of the cue noise into the speed loop: with K_V > 0 a
+    positive V noise (the pilot sees more speed) lowers the throttle command; with K_V = 0 the
+    command ignores it; the θ and q columns of a key's noise do not depend on the third."""
+    from amphijax.pilot import CueNoise
+    from amphijax.simulate import initial_state
+
+    base = eqx.tree_at(lambda a: a.pilot.dvarv, aircraft, jnp.asarray(0.05))
+    n = sample_cue_noise(None, base.pilot, 20.0).values.shape[0]
+    commands = {}
+    for kv in (0.0, 0.05):
+        ac = eqx.tree_at(lambda a: a.pilot.speed_gain, base, jnp.asarray(kv))
+        for v_noise in (0.0, 1.0):
+            values = jnp.zeros((n, 3)).at[:, 2].set(v_noise)
+            noise = CueNoise(values=values, rate=ac.pilot.cue_noise_rate)
+            y0, args = initial_state(ac, None, noise)
+            commands[kv, v_noise] = float(forces(10.0, y0, args).throttle_cmd)
+    assert commands[0.0, 0.0] == commands[0.0, 1.0]
+    assert commands[0.05, 1.0] < commands[0.05, 0.0]
+    key_noise = sample_cue_noise(jax.random.key(3), base.pilot, 20.0).values
+    assert key_noise.shape == (n, 3)
+    np.testing.assert_array_equal(np.asarray(key_noise[:, :2]), np.asarray(jax.random.normal(jax.random.key(3), (n, 2))))
+
+
 def test_reference_takeoff_reproduces_flight_test(reference_run):
     """The reference aircraft's takeoff against the flight test of Wang et al. (2020) §5.
 

@@ -58,8 +58,9 @@ class WaveTable(eqx.Module):
 
 
 def waterline_length(x, depth):
-    """Length of the hull's wet part [m]: the stations' keel depth taken piecewise linear in x,
-    each interval contributes the share where the depth is positive.
+    """Length of the hull's wet part [m]: the keel depth at the table's points ``x`` taken
+    piecewise linear, each interval contributes the share where the depth is positive (a keel
+    segment lying exactly on the water counts as dry).
 
     Continuous in the attitude and the offsets, so the wave table (and through it every takeoff)
     is continuous in the design; counting wet stations instead moved the length in jumps of one
@@ -69,9 +70,12 @@ def waterline_length(x, depth):
     d0, d1 = depth[:-1], depth[1:]
     pos0, pos1 = jnp.maximum(d0, 0.0), jnp.maximum(d1, 0.0)
     span = jnp.abs(d0) + jnp.abs(d1)
-    # wet share of each interval: 1 if both ends are wet, 0 if both are dry, the linear crossing between
-    share = jnp.where(span > 0, (pos0 + pos1) / jnp.where(span > 0, span, 1.0), 0.0)
-    share = jnp.where((d0 > 0) & (d1 > 0), 1.0, share)
+    # wet share of each interval: 1 if both ends are wet, 0 if both are dry, the linear crossing
+    # between (only for a strict sign change, so an end exactly on the water gets no spurious slope)
+    wet = (d0 >= 0) & (d1 >= 0) & (span > 0)
+    dry = (d0 <= 0) & (d1 <= 0)
+    crossing = (pos0 + pos1) / jnp.where(wet | dry, 1.0, span)
+    share = jnp.where(wet, 1.0, jnp.where(dry, 0.0, crossing))
     return jnp.sum(share * jnp.diff(x))
 
 
