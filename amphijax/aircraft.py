@@ -15,7 +15,7 @@ import numpy as np
 import tomli_w
 
 from .aero import Aerodynamics
-from .hull import Hull
+from .hull import DRAFT_KERNELS, Hull
 from .hydro.forces import HydroCoefficients
 from .pilot import Pilot
 from .propulsion import Propulsion
@@ -47,7 +47,7 @@ SCHEMA: dict[str, dict[str, Field]] = {
         "afterbody_keel_angle_deg": F("float", "deg", lo=0, hi=20),
         "bow_curve_start_x_m": F("float", "m"),
         "draft_smoothing_m": F("float", "m", lo=1e-4, hi=0.05, required=False, default=2e-3),
-        "draft_kernel": F("str", choices=("ramp", "softplus"), required=False, default="ramp",
+        "draft_kernel": F("str", choices=tuple(DRAFT_KERNELS), required=False, default="ramp",
                           doc="smoothing of section drafts: C³ polynomial ramp or softplus"),
         "quadrature_points": F("int", "", lo=8, hi=2000, required=False, default=48),
     },

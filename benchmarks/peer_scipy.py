@@ -49,6 +49,7 @@ import importlib  # noqa: E402
 import amphijax  # noqa: E402
 from amphijax.constants import G, NU_WATER, RHO_AIR, RHO_WATER  # noqa: E402
 from amphijax.hydro.forces import WAVE_FROUDE  # noqa: E402
+from amphijax.pilot import THROTTLE_STOP_WIDTH  # noqa: E402
 from amphijax.sweep import DEFAULT_LANES, SWEEP_OPTIONS, sample_keys, sweep  # noqa: E402
 
 _sim = importlib.import_module("amphijax.simulate")
@@ -335,7 +336,7 @@ class NumpyTakeoff:
         up = idle + (1.0 - idle) * smoothstep(t / p["throttle_ramp_time"])
         sched = up + (p["throttle_reduced"] - 1.0) * smoothstep((t - p["throttle_reduce_time"]) / 2.0)
         x = sched + p["gain_reduction"] * p["speed_gain"] * (float(self.vref(t)) - self.cue(speed, self.noise_at(t)[2]))
-        w = 0.01
+        w = THROTTLE_STOP_WIDTH
         return float(x + soft_ramp(-x, w) - soft_ramp(x - 1.0 - w, w))
 
     def noise_at(self, t):

@@ -45,8 +45,11 @@ ZERO_RANGE = {"speed_gain_per_mps": (0.0, 0.04)}  # scan ranges of parameters wh
 def scan(ac, name, points):
     view = DesignView([name])
     v0 = float(view.values(ac)[0])
-    half = 0.1 * abs(v0) if v0 != 0 else (0.1 if name.endswith("_m") else 1.0)
-    lo, hi = ZERO_RANGE.get(name, (v0 - half, v0 + half)) if v0 == 0 else (v0 - half, v0 + half)
+    if v0 == 0 and name in ZERO_RANGE:
+        lo, hi = ZERO_RANGE[name]
+    else:
+        half = 0.1 * abs(v0) if v0 != 0 else (0.1 if name.endswith("_m") else 1.0)
+        lo, hi = v0 - half, v0 + half
     grid = np.linspace(lo, hi, points)
 
     def one(v):
