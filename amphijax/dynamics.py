@@ -44,6 +44,7 @@ class Forces(eqx.Module):
     pitch_ref: jnp.ndarray
     airspeed: jnp.ndarray
     flight_path: jnp.ndarray  # γ [rad]
+    pitch: jnp.ndarray  # θ [rad]
     thrust_line: jnp.ndarray  # thrust direction above the horizon [rad]
 
 
@@ -81,7 +82,7 @@ def forces(t, y, args: TakeoffArgs) -> Forces:
     thr = throttle_command(p, ac.propulsion.idle_throttle, t, speed_cue)
     return Forces(forward=forward, up=up, moment=moment, water=water, lift=a.lift, drag=a.drag,
                   aero_moment=a.moment, thrust=thrust, elevator_cmd=elev, throttle_cmd=thr,
-                  pitch_ref=ref, airspeed=speed, flight_path=gamma, thrust_line=phi)
+                  pitch_ref=ref, airspeed=speed, flight_path=gamma, pitch=y[TH], thrust_line=phi)
 
 
 def vector_field(t, y, args: TakeoffArgs):
@@ -118,21 +119,36 @@ def pitch_oscillation(y):
 
 
 def load_factors(f: Forces, weight):
-    """Tangential and normal load factors (n_x, n_y) [-].
+    """Longitudinal and normal load factors (n_x, n_y) [-], as the flight test measures them:
+    the non-gravity force (water included) along the body x axis and along the body normal
+    (up), over W, at the CG — the readings of body-fixed accelerometers.
 
-    n_x = (thrust along V − aerodynamic drag)/W, the classical tangential load factor of
-    performance texts, the water's reaction left out as a runway's would be; n_y = all
-    non-gravity force normal to V over W, water included, as an accelerometer reads it.
-    The paper's §5 account fixes this choice: its n_x rises with the throttle to 0.28 at the hump,
-    stays flat at full power and falls with the thrust after 30 s, which the net acceleration
-    (0.13 g on average over the run) cannot do, while n_y ≈ 1 on the water needs the water's lift.
+    MODEL.md part 1 names the flight-path axes; amphijax departs from it, for two reasons. A
+    flight test measures accelerations (not thrust minus drag) with accelerometers fixed to the
+    airframe. And the paper's n_x history cannot be a flight-path reading: on the water (γ ≈ 0)
+    that is dV/dt / g, whose integral over the run is ΔV/g = (49.8 − 8.1)/9.81 = 4.25 s, while
+    the stated history (0.12 rising to 0.28 over 0-18 s, about flat to 30 s, then falling
+    slowly) integrates to more than 7 s. In body axes n_x = (dV/dt / g) cos α + n_y sin α on the
+    water, which adds ∫ sin θ dt (2.6 s on the reference run, whose body-axis n_x integrates to
+    6.8 s), and it peaks with the pitch (test: n_x at 18.1 s, pitch at 17.9 s), since sin θ
+    does. The flight-path pair is :func:`flight_path_load_factors`.
     """
-    c, s = jnp.cos(f.flight_path), jnp.sin(f.flight_path)
-    thrust_along = f.thrust * jnp.cos(f.thrust_line - f.flight_path)
-    return (thrust_along - f.drag) / weight, (-f.forward * s + f.up * c) / weight
+    return _along_and_normal(f, f.pitch, weight)
 
 
-def acceleration_load_factor(f: Forces, weight):
-    """Non-gravity force along V over W, water included (what an accelerometer on the flight
-    path reads) [-]."""
-    return (f.forward * jnp.cos(f.flight_path) + f.up * jnp.sin(f.flight_path)) / weight
+def flight_path_load_factors(f: Forces, weight):
+    """Non-gravity force along V and normal to V (up), water included, over W [-] (MODEL.md
+    part 1's definition; on the water n_x is then dV/dt / g)."""
+    return _along_and_normal(f, f.flight_path, weight)
+
+
+def _along_and_normal(f, angle, weight):
+    """The non-gravity force along, and normal (up) to, a direction ``angle`` above the horizon."""
+    c, s = jnp.cos(angle), jnp.sin(angle)
+    return (f.forward * c + f.up * s) / weight, (-f.forward * s + f.up * c) / weight
+
+
+def excess_thrust_load_factor(f: Forces, weight):
+    """(Thrust along V − aerodynamic drag)/W [-]: the runway performance texts' tangential load
+    factor, the water's reaction left out (amphijax's n_x before body axes, kept for comparison)."""
+    return (f.thrust * jnp.cos(f.thrust_line - f.flight_path) - f.drag) / weight

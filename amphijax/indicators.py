@@ -7,7 +7,8 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from .dynamics import STATE_NAMES, TakeoffArgs, acceleration_load_factor, forces, load_factors
+from .dynamics import (STATE_NAMES, TakeoffArgs, excess_thrust_load_factor, flight_path_load_factors, forces,
+                       load_factors)
 from .constants import G
 from .hull import hull_points
 
@@ -21,9 +22,9 @@ INDICATORS = (
     ("pitch_peak_deg", "peak pitch", "deg"),
     ("pitch_rate_max_dps", "max pitch rate (water run)", "deg/s"),
     ("pitch_liftoff_deg", "pitch at liftoff", "deg"),
-    ("nx_max", "max tangential load factor", "-"),
-    ("nx_max_time_s", "time of max tangential load factor", "s"),
-    ("ny_min", "min normal load factor (water run)", "-"),
+    ("nx_max", "max load factor n_x (body axis)", "-"),
+    ("nx_max_time_s", "time of max n_x", "s"),
+    ("ny_min", "min load factor n_y (water run)", "-"),
 )
 
 
@@ -45,8 +46,10 @@ def history_extras(aircraft, result, table, noise) -> dict:
     def one(t, y):
         f = forces(t, y, args)
         nx, ny = load_factors(f, weight)
+        nx_path, ny_path = flight_path_load_factors(f, weight)
         w = f.water
-        return dict(nx=nx, ny=ny, nx_acceleration=acceleration_load_factor(f, weight), thrust=f.thrust,
+        return dict(nx=nx, ny=ny, nx_flight_path=nx_path, ny_flight_path=ny_path,
+                    nx_excess_thrust=excess_thrust_load_factor(f, weight), thrust=f.thrust,
                     aero_lift=f.lift, aero_drag=f.drag, buoyancy=w.buoyancy, planing_lift=w.planing_lift,
                     friction=w.friction, pressure_drag=w.pressure_drag, spray=w.spray, wave=w.wave,
                     mean_ratio=w.mean_ratio, water_moment=w.moment, aero_moment=f.aero_moment,

@@ -20,8 +20,9 @@ def takeoff_figure(hist, ind, reference, path, title="amphijax water takeoff"):
         ("distance [m]", hist["distance"], [(ft["liftoff_time_s"], ft["liftoff_distance_m"])]),
         ("pitch [deg]", np.degrees(hist["pitch"]), [(ft["pitch_peak_time_s"], ft["pitch_peak_deg"]), (ft["liftoff_time_s"], ft["pitch_liftoff_deg"])]),
         ("pitch rate [deg/s]", np.degrees(hist["pitch_rate"]), []),
-        ("tangential load factor n_x [-]", hist["nx"], [(ft["nx_max_time_s"], ft["nx_max"])]),
-        ("normal load factor n_y [-]", hist["ny"], [(18.0, ft["ny_min"])]),
+        ("load factor n_x, body axis [-]", hist["nx"],
+         [tuple(p) for p in pts.get("nx", [])] + [(ft["nx_max_time_s"], ft["nx_max"])]),
+        ("load factor n_y, body normal [-]", hist["ny"], [(18.0, ft["ny_min"])]),
         ("elevator, nose-up + [deg]", np.degrees(hist["elevator"]), [tuple(p) for p in pts.get("elevator_deg", [])]),
         ("throttle [-]", hist["throttle"], [tuple(p) for p in pts.get("throttle", [])]),
     ]

@@ -1,5 +1,7 @@
 """The digital virtual flight end to end: motion, pilot, and the paper's flight test."""
 
+from types import SimpleNamespace
+
 import diffrax as dfx
 import equinox as eqx
 import jax
@@ -11,7 +13,8 @@ import pytest
 from amphijax import SolverOptions, load_aircraft, simulate
 from amphijax.cli import run_takeoff
 from amphijax.constants import G
-from amphijax.dynamics import CQ, CT, DE, DP, N_STATES, NE, NP, PL1, PL2, TH, VX, VZ, H, Q, TakeoffArgs, forces, vector_field
+from amphijax.dynamics import (CQ, CT, DE, DP, N_STATES, NE, NP, PL1, PL2, TH, VX, VZ, H, Q, TakeoffArgs,
+                               flight_path_load_factors, forces, load_factors, vector_field)
 from amphijax.hull import hull_points
 from amphijax.indicators import flight_test
 from amphijax.pilot import Pilot, neuromuscular_rates, sample_cue_noise, throttle_command, throttle_schedule
@@ -163,6 +166,38 @@ def test_speed_cue_noise_reaches_the_throttle(aircraft):
     key_noise = sample_cue_noise(jax.random.key(3), base.pilot, 20.0).values
     assert key_noise.shape == (n, 3)
     np.testing.assert_array_equal(np.asarray(key_noise[:, :2]), np.asarray(jax.random.normal(jax.random.key(3), (n, 2))))
+
+
+def test_load_factor_axes():
+    """Limiting cases of the two axis sets: a hull floating at rest at pitch θ (the only
+    non-gravity force is W, straight up) reads n_x = sin θ, n_y = cos θ on body-fixed
+    accelerometers and 0, 1 on the flight path (γ = 0); in a steady climb with the body on the
+    flight path the two agree."""
+    w = 5.0e5
+    theta = np.radians(6.0)
+    floating = SimpleNamespace(forward=0.0, up=w, pitch=theta, flight_path=0.0)
+    np.testing.assert_allclose(load_factors(floating, w), (np.sin(theta), np.cos(theta)), atol=1e-15)
+    np.testing.assert_allclose(flight_path_load_factors(floating, w), (0.0, 1.0), atol=1e-15)
+    gamma = np.radians(4.0)
+    fwd, up = 0.1 * w * np.cos(gamma) - 0.98 * w * np.sin(gamma), 0.1 * w * np.sin(gamma) + 0.98 * w * np.cos(gamma)
+    climb = SimpleNamespace(forward=fwd, up=up, pitch=gamma, flight_path=gamma)
+    np.testing.assert_allclose(load_factors(climb, w), (0.1, 0.98), rtol=1e-12)
+    np.testing.assert_allclose(flight_path_load_factors(climb, w), (0.1, 0.98), rtol=1e-12)
+
+
+def test_load_factors_are_the_accelerations(reference_run):
+    """Newton along the flight path: dV/dt = g (n_x,path − sin γ), checked against the speed
+    history by central differences over the water run; and the body-axis pair is the same
+    specific force rotated by α = θ − γ (its magnitude is unchanged)."""
+    _, hist, ind = reference_run
+    t, v = hist["time"], np.hypot(hist["forward_speed"], hist["climb_rate"])
+    gamma = np.arctan2(hist["climb_rate"], hist["forward_speed"])
+    dv = np.gradient(v, t)
+    water = (t > 1.0) & (t < ind["liftoff_time_s"] - 1.0)
+    np.testing.assert_allclose(dv[water], G * (hist["nx_flight_path"] - np.sin(gamma))[water], atol=0.02)
+    np.testing.assert_allclose(np.hypot(hist["nx"], hist["ny"]), np.hypot(hist["nx_flight_path"], hist["ny_flight_path"]), rtol=1e-12)
+    alpha = hist["pitch"] - gamma
+    np.testing.assert_allclose(hist["nx"], hist["nx_flight_path"] * np.cos(alpha) + hist["ny_flight_path"] * np.sin(alpha), atol=1e-12)
 
 
 def test_reference_takeoff_reproduces_flight_test(reference_run):
