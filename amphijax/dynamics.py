@@ -123,15 +123,12 @@ def load_factors(f: Forces, weight):
     the non-gravity force (water included) along the body x axis and along the body normal
     (up), over W, at the CG — the readings of body-fixed accelerometers.
 
-    MODEL.md part 1 names the flight-path axes; amphijax departs from it, for two reasons. A
-    flight test measures accelerations (not thrust minus drag) with accelerometers fixed to the
-    airframe. And the paper's n_x history cannot be a flight-path reading: on the water (γ ≈ 0)
-    that is dV/dt / g, whose integral over the run is ΔV/g = (49.8 − 8.1)/9.81 = 4.25 s, while
-    the stated history (0.12 rising to 0.28 over 0-18 s, about flat to 30 s, then falling
-    slowly) integrates to more than 7 s. In body axes n_x = (dV/dt / g) cos α + n_y sin α on the
-    water, which adds ∫ sin θ dt (2.6 s on the reference run, whose body-axis n_x integrates to
-    6.8 s), and it peaks with the pitch (test: n_x at 18.1 s, pitch at 17.9 s), since sin θ
-    does. The flight-path pair is :func:`flight_path_load_factors`.
+    MODEL.md part 1 names the flight-path axes (the paper says "tangential"); amphijax reads the
+    test's numbers as body-axis accelerometer data, because thrust minus drag cannot be measured
+    in flight, a flight-path n_x on the water is dV/dt / g (integral ΔV/g = 4.25 s, against
+    about 7.8 s for the paper's stated history), and the test's n_x peaks with the pitch, as
+    the body-axis term n_y,path sin α does. The README's load-factor paragraph has the numbers; the
+    flight-path pair is :func:`flight_path_load_factors`.
     """
     return _along_and_normal(f, f.pitch, weight)
 
@@ -142,8 +139,9 @@ def flight_path_load_factors(f: Forces, weight):
     return _along_and_normal(f, f.flight_path, weight)
 
 
-def _along_and_normal(f, angle, weight):
-    """The non-gravity force along, and normal (up) to, a direction ``angle`` above the horizon."""
+def _along_and_normal(f: Forces, angle, weight):
+    """Non-gravity force along, and normal (up) to, a direction ``angle`` [rad] above the
+    horizon, over ``weight`` [-]."""
     c, s = jnp.cos(angle), jnp.sin(angle)
     return (f.forward * c + f.up * s) / weight, (-f.forward * s + f.up * c) / weight
 

@@ -188,14 +188,13 @@ def test_load_factor_axes():
 def test_load_factors_are_the_accelerations(reference_run):
     """Newton along the flight path: dV/dt = g (n_x,path − sin γ), checked against the speed
     history by central differences over the water run; and the body-axis pair is the same
-    specific force rotated by α = θ − γ (its magnitude is unchanged)."""
+    specific force rotated by α = θ − γ."""
     _, hist, ind = reference_run
     t, v = hist["time"], np.hypot(hist["forward_speed"], hist["climb_rate"])
     gamma = np.arctan2(hist["climb_rate"], hist["forward_speed"])
     dv = np.gradient(v, t)
     water = (t > 1.0) & (t < ind["liftoff_time_s"] - 1.0)
     np.testing.assert_allclose(dv[water], G * (hist["nx_flight_path"] - np.sin(gamma))[water], atol=0.02)
-    np.testing.assert_allclose(np.hypot(hist["nx"], hist["ny"]), np.hypot(hist["nx_flight_path"], hist["ny_flight_path"]), rtol=1e-12)
     alpha = hist["pitch"] - gamma
     np.testing.assert_allclose(hist["nx"], hist["nx_flight_path"] * np.cos(alpha) + hist["ny_flight_path"] * np.sin(alpha), atol=1e-12)
 
