@@ -136,7 +136,8 @@ class NumpyTakeoff:
         self.station_x = np.asarray(h.station_x, float)
         self.step_x, self.step_depth = _f(h.step_x), _f(h.step_depth)
         self.after_angle, self.bow_x = _f(h.afterbody_keel_angle), _f(h.bow_curve_start_x)
-        self.draft_w, self.draft_kernel = float(h.draft_smoothing), h.draft_kernel
+        self.draft_w = float(h.draft_smoothing)
+        self.draft_smooth = {"ramp": soft_ramp, "softplus": soft_relu}[h.draft_kernel]  # amphijax.hull.DRAFT_KERNELS
         keel = Hermite(self.station_x, h.keel_z)
         half = Hermite(self.station_x, h.chine_half_beam)
         dead = Hermite(self.station_x, h.deadrise)
@@ -211,10 +212,9 @@ class NumpyTakeoff:
         hk = self.height(self.px, self.pkeel, h, th)
         depth = -hk / math.cos(th)
         w = self.draft_w
-        smooth = soft_ramp if self.draft_kernel == "ramp" else soft_relu
-        d = smooth(depth, w)
+        d = self.draft_smooth(depth, w)
         c = self.phb * self.ptb
-        e = smooth(c - d, w)
+        e = self.draft_smooth(c - d, w)
         mm = c - e
         area = 2.0 * self.phb * d - self.phb * c + e * e / self.ptb
         moment = self.phb * d * d - self.phb * mm * mm + 2.0 * mm**3 / (3.0 * self.ptb)

@@ -2,11 +2,13 @@
 
 For each parameter of amphijax.sensitivity.DEFAULT_DESIGN, 41 takeoffs (one jit(vmap) call)
 from 0.9× to 1.1× the reference value (±10 % of the value, or ±0.1 m / ±1 unit where the
-reference is 0; 0 to 0.04 for the speed gain K_V, whose reference 0 flies the throttle schedule,
-whose useful values are a few hundredths and which must not be negative), with the AD gradient at every point. Reports the liftoff distance's range, the
-roughness of its second difference (std of the third difference over the mean |second
-difference|: ≈ 0 for a smooth curve, ≈ 2 for pure noise) and the largest mismatch between the
-finite-difference slope and the AD gradient. Writes out/smoothness/scan.png and
+reference is 0; 0 to 0.04 for the speed gain K_V, whose reference 0 flies the throttle
+schedule, whose useful values are a few hundredths and which must not be negative), with the
+AD gradient at every point. Reports the liftoff distance's range, the roughness of its second
+difference (std of the third difference over the mean |second difference|: ≈ 0 for a smooth
+curve, ≈ 2 for pure noise), the largest mismatch between the finite-difference slope and the
+AD gradient, and the change over each interval that the gradients do not explain (a step
+detector, :func:`unexplained_change`). Writes out/smoothness/scan.png and
 benchmarks/results/smoothness.json.
 
     python optimise/smoothness_scan.py [--points N]
