@@ -7,35 +7,40 @@ in h/b after McCormick (1979).
 
 import equinox as eqx
 import jax.numpy as jnp
+import numpy as np
 from jaxtyping import Array, Float
 
+from .parameters import param
 from .smooth import soft_min
 
 Scalar = Float[Array, ""]
 
 
 class Aerodynamics(eqx.Module):
-    """Coefficients per radian; reference area, span and chord in metres."""
+    """Coefficients per radian; reference area, span and chord in metres; section ``[aerodynamics]``."""
 
-    wing_area: Scalar  # S_a [m²]
-    span: Scalar  # b [m]
-    chord: Scalar  # mean aerodynamic chord c [m]
-    wing_x: Scalar  # quarter-chord point, hull frame [m] (height for ground effect)
-    wing_z: Scalar
-    incidence: Scalar  # wing incidence to the hull x-axis [rad]
-    lift_slope: Scalar  # C_Lα, free air [1/rad]
-    lift_zero: Scalar  # C_L at zero wing angle of attack, flaps set [-]
-    lift_max: Scalar  # C_Lmax, flaps set [-]
-    lift_elevator: Scalar  # C_Lδe [1/rad]
-    lift_pitch_rate: Scalar  # C_Lq per q c/(2V) [-]
-    drag_zero: Scalar  # C_D0 [-]
-    oswald: Scalar  # e [-]
-    moment_zero: Scalar  # C_m0 about the CG [-]
-    moment_slope: Scalar  # C_mα [1/rad]
-    moment_elevator: Scalar  # C_mδe, elevator positive nose-up [1/rad]
-    moment_pitch_rate: Scalar  # C_mq per q c/(2V) [-]
-    flap: Scalar  # flap setting the coefficients belong to [rad] (informational)
-    ground_effect: bool = eqx.field(static=True, default=True)
+    wing_area: Scalar = param("wing_area_m2", "m^2", lo=0, open_lo=True, doc="S_a")
+    span: Scalar = param("span_m", "m", lo=0, open_lo=True, doc="b")
+    chord: Scalar = param("mean_chord_m", "m", lo=0, open_lo=True, doc="mean aerodynamic chord c")
+    wing_x: Scalar = param("wing_x_m", "m", doc="wing quarter-chord point in the hull frame")
+    wing_z: Scalar = param("wing_z_m", "m", doc="wing quarter-chord height in the hull frame")
+    incidence: Scalar = param("wing_incidence_deg", "deg", lo=-10, hi=15, doc="wing incidence to the hull x-axis")
+    lift_slope: Scalar = param("lift_slope_per_rad", "1/rad", lo=0, open_lo=True, hi=2 * np.pi * 1.5,
+                               doc="C_Lα, free air")
+    lift_zero: Scalar = param("lift_at_zero_alpha", lo=-1, hi=3, doc="C_L at zero wing AoA, flaps set")
+    lift_max: Scalar = param("lift_max", lo=0.5, hi=5, doc="C_Lmax, flaps set")
+    lift_elevator: Scalar = param("lift_elevator_per_rad", "1/rad", lo=-5, hi=5, doc="C_Lδe")
+    lift_pitch_rate: Scalar = param("lift_pitch_rate", lo=-50, hi=50, doc="C_Lq per q c/(2V)")
+    drag_zero: Scalar = param("drag_zero_lift", lo=0, open_lo=True, hi=0.5, doc="C_D0")
+    oswald: Scalar = param("oswald_efficiency", lo=0.3, hi=1.0, doc="Oswald efficiency e")
+    moment_zero: Scalar = param("moment_zero", lo=-1, hi=1, doc="C_m0 about the CG")
+    moment_slope: Scalar = param("moment_slope_per_rad", "1/rad", lo=-10, hi=2, doc="C_mα")
+    moment_elevator: Scalar = param("moment_elevator_per_rad", "1/rad", lo=-10, hi=10,
+                                    doc="C_mδe, elevator positive nose-up")
+    moment_pitch_rate: Scalar = param("moment_pitch_rate", lo=-100, hi=0, doc="C_mq per q c/(2V)")
+    flap: Scalar = param("flap_deg", "deg", lo=0, hi=60, doc="flap setting the coefficients belong to")
+    ground_effect: bool = param("ground_effect", kind="bool", static=True, required=False, default=True,
+                                doc="McCormick ground effect on lift slope and induced drag")
 
     @property
     def aspect_ratio(self):

@@ -1,11 +1,18 @@
-"""A design view over the aircraft tree: named scalar parameters, in file units, as one vector.
+"""A design view over the aircraft tree: named parameters, in file units, as one vector.
 
-``DesignView(["step_position_m", "deadrise_deg", "cg_x_m"])`` maps an :class:`Aircraft` to a flat
-vector and back, so that ``jax.grad(lambda v: objective(view.apply(ac, v)))(view.values(ac))``
-gives the gradient in engineering units (m, deg, gain) in one line. Each parameter names the
-leaf it moves and the aircraft-file key it writes.
+Every float leaf of an :class:`amphijax.Aircraft` is a design parameter under its aircraft-file
+key, ``section.key`` (``"hull.step_x_m"``, ``"mass.cg_x_m"``, ``"pilot.pitch_gain"``), in the
+file's unit; one element of an array leaf is ``section.key[i]`` (``"hull.deadrise_deg[10]"``).
+Derived parameters (:data:`DERIVED`) move several leaves at once, such as the deadrise at the step
+that shifts the whole distribution. ``DesignView([...])`` maps an aircraft to a flat vector and
+back, so that ``jax.grad(lambda v: objective(view.apply(ac, v)))(view.values(ac))`` is the
+gradient per file unit (m, deg, gain). The view is an ``eqx.Module`` with static names, so a
+compiled function that closes over it is cached by them.
 """
 
+from __future__ import annotations
+
+import difflib
 import re
 from dataclasses import dataclass
 from pathlib import Path
@@ -13,15 +20,18 @@ from typing import Callable
 
 import equinox as eqx
 import jax.numpy as jnp
-import numpy as np
 
+from .aircraft import sections
+from .parameters import described_fields
 from .smooth import hermite_interp
 
 
 @dataclass(frozen=True)
 class Parameter:
+    """One design parameter: its name (``section.key``), file unit and how to read and move it."""
+
     name: str
-    unit: str
+    unit: str  # file unit ("-" for dimensionless)
     section: str  # aircraft-file section
     key: str  # aircraft-file key
     get: Callable  # aircraft -> file-unit scalar
@@ -29,101 +39,143 @@ class Parameter:
     doc: str = ""
 
 
-def _leaf(name, unit, section, key, path, scale=1.0, doc=""):
+def _leaf_parameter(section, attr, name, f, index=None) -> Parameter:
+    def path(ac):
+        leaf = getattr(getattr(ac, attr), name)
+        return leaf if index is None else leaf[index]
+
     def get(ac):
-        return path(ac) / scale
+        return path(ac) / f.scale
 
     def set_(ac, v):
-        return eqx.tree_at(path, ac, jnp.asarray(v, dtype=jnp.result_type(path(ac))) * scale)
+        part = getattr(ac, attr)
+        leaf = getattr(part, name)
+        new = jnp.asarray(v, dtype=jnp.result_type(leaf)) * f.scale
+        if index is not None:
+            new = leaf.at[index].set(new)
+        return eqx.tree_at(lambda a: getattr(getattr(a, attr), name), ac, new)
 
-    return Parameter(name, unit, section, key, get, set_, doc)
+    label = f"{section}.{f.key}" + ("" if index is None else f"[{index}]")
+    return Parameter(label, f.unit or "-", section, f.key, get, set_, f.doc)
 
 
-def _deadrise_get(ac):
+def _float_leaves() -> dict[str, tuple]:
+    """file-key name -> (section, attribute, field name, Field) of every differentiable leaf."""
+    out = {}
+    for section, (attr, cls) in sections().items():
+        for name, f in described_fields(cls):
+            if not f.static and f.kind in ("float", "array"):
+                out[f"{section}.{f.key}"] = (section, attr, name, f)
+    return out
+
+
+LEAVES = _float_leaves()
+
+
+def _step_deadrise_get(ac):
     h = ac.hull
     return jnp.degrees(hermite_interp(h.step_x, h.station_x, h.deadrise))
 
 
-def _deadrise_set(ac, v):
+def _step_deadrise_set(ac, v):
     shift = jnp.radians(v) - hermite_interp(ac.hull.step_x, ac.hull.station_x, ac.hull.deadrise)
     return eqx.tree_at(lambda a: a.hull.deadrise, ac, ac.hull.deadrise + shift)
 
 
-_DEG = float(np.pi / 180.0)
-PARAMETERS: dict[str, Parameter] = {
-    p.name: p
-    for p in [
-        _leaf("step_position_m", "m", "hull", "step_x_m", lambda a: a.hull.step_x, doc="main step, hull frame"),
-        _leaf("step_depth_m", "m", "hull", "step_depth_m", lambda a: a.hull.step_depth),
-        Parameter("deadrise_deg", "deg", "hull", "deadrise_deg", _deadrise_get, _deadrise_set,
-                  "deadrise at the step; moves the whole deadrise distribution"),
-        _leaf("afterbody_keel_angle_deg", "deg", "hull", "afterbody_keel_angle_deg",
-              lambda a: a.hull.afterbody_keel_angle, _DEG),
-        _leaf("cg_x_m", "m", "mass", "cg_x_m", lambda a: a.mass.cg_x),
-        _leaf("cg_z_m", "m", "mass", "cg_z_m", lambda a: a.mass.cg_z),
-        _leaf("mass_kg", "kg", "mass", "mass_kg", lambda a: a.mass.mass),
-        _leaf("pitch_gain", "-", "pilot", "pitch_gain", lambda a: a.pilot.pitch_gain, doc="K_θ"),
-        _leaf("rate_gain", "-", "pilot", "rate_gain", lambda a: a.pilot.rate_gain, doc="K_q"),
-        _leaf("pitch_integral_gain_per_s", "1/s", "pilot", "pitch_integral_gain_per_s", lambda a: a.pilot.integral_gain),
-        _leaf("gain_reduction", "-", "pilot", "gain_reduction", lambda a: a.pilot.gain_reduction, doc="f"),
-        _leaf("speed_gain_per_mps", "1/(m/s)", "pilot", "speed_gain_per_mps", lambda a: a.pilot.speed_gain,
-              doc="K_V, the speed loop on the throttle"),
-        _leaf("throttle_ramp_time_s", "s", "pilot", "throttle_ramp_time_s", lambda a: a.pilot.throttle_ramp_time),
-        _leaf("thrust_scale", "-", "propulsion", "thrust_scale", lambda a: a.propulsion.thrust_scale),
-        _leaf("idle_throttle", "-", "propulsion", "idle_throttle", lambda a: a.propulsion.idle_throttle),
-        _leaf("wave_resistance_factor", "-", "hydrodynamics", "wave_resistance_factor", lambda a: a.hydro.wave_factor),
-        _leaf("form_factor", "-", "hydrodynamics", "form_factor", lambda a: a.hydro.form_factor, doc="k"),
-        _leaf("pitch_damping_cmqw", "-", "hydrodynamics", "pitch_damping_cmqw", lambda a: a.hydro.pitch_damping),
-        _leaf("bow_coefficient_deg", "deg", "hydrodynamics", "bow_coefficient_deg", lambda a: a.hydro.bow_coefficient, _DEG),
-        _leaf("lift_at_zero_alpha", "-", "aerodynamics", "lift_at_zero_alpha", lambda a: a.aero.lift_zero),
-        _leaf("moment_zero", "-", "aerodynamics", "moment_zero", lambda a: a.aero.moment_zero),
-        _leaf("elevator_trim_deg", "deg", "pilot", "elevator_trim_deg", lambda a: a.pilot.elevator_trim, _DEG),
-    ]
+#: Parameters that move several leaves; set after the leaf parameters of the same view.
+DERIVED: dict[str, Parameter] = {
+    "hull.step_deadrise_deg": Parameter(
+        "hull.step_deadrise_deg", "deg", "hull", "deadrise_deg", _step_deadrise_get, _step_deadrise_set,
+        "deadrise at the step; shifts the whole deadrise distribution"),
 }
 
+_INDEXED = re.compile(r"^(?P<base>[a-z_]+\.[a-z0-9_]+)\[(?P<i>-?\d+)\]$")
 
-class DesignView:
-    """Named scalar parameters of an aircraft as one flat vector (file units)."""
 
-    def __init__(self, names):
-        unknown = [n for n in names if n not in PARAMETERS]
-        if unknown:
-            raise KeyError(f"unknown design parameter(s) {unknown}; known: {sorted(PARAMETERS)}")
-        self.names = tuple(names)
-        self.parameters = tuple(PARAMETERS[n] for n in names)
+def parameter(name: str) -> Parameter:
+    """The design parameter called ``name`` (``section.key``, ``section.key[i]`` or derived).
+
+    Raises:
+        KeyError: with the nearest known names, for an unknown or non-scalar name.
+    """
+    if name in DERIVED:
+        return DERIVED[name]
+    m = _INDEXED.match(name)
+    base = m.group("base") if m else name
+    if base in LEAVES:
+        section, attr, field_name, f = LEAVES[base]
+        if f.kind == "array" and m is None:
+            raise KeyError(f"design parameter {name!r} is an array: name one element, e.g. '{name}[0]'")
+        if f.kind != "array" and m is not None:
+            raise KeyError(f"design parameter {base!r} is a scalar: drop the index")
+        return _leaf_parameter(section, attr, field_name, f, None if m is None else int(m.group("i")))
+    near = difflib.get_close_matches(name, known_names(), n=3, cutoff=0.5)
+    raise KeyError(f"unknown design parameter {name!r}" + (f"; did you mean {near}?" if near else "")
+                   + " (names are aircraft-file keys, section.key, e.g. 'hull.step_x_m')")
+
+
+def known_names() -> list[str]:
+    """Every scalar design name (array leaves listed by their base name with ``[i]``)."""
+    names = [n + ("[i]" if LEAVES[n][3].kind == "array" else "") for n in LEAVES]
+    return sorted(names + list(DERIVED))
+
+
+class DesignView(eqx.Module):
+    """Named scalar parameters of an aircraft as one flat vector (file units).
+
+    Args:
+        names: design names (see the module docstring).
+    """
+
+    names: tuple = eqx.field(static=True, converter=tuple)
+
+    def __check_init__(self):
+        for n in self.names:
+            parameter(n)  # raises KeyError naming the fix
 
     @property
-    def units(self):
+    def parameters(self) -> tuple[Parameter, ...]:
+        """The :class:`Parameter` of each name, in order."""
+        return tuple(parameter(n) for n in self.names)
+
+    @property
+    def units(self) -> tuple[str, ...]:
+        """File unit of each parameter."""
         return tuple(p.unit for p in self.parameters)
 
     def values(self, ac):
+        """The parameters of ``ac`` as one vector [file units]."""
         return jnp.stack([jnp.asarray(p.get(ac)) for p in self.parameters])
 
     def apply(self, ac, vector):
-        # deadrise is "deadrise at the step": set it after the step has moved
-        order = sorted(range(len(self.parameters)), key=lambda i: self.parameters[i].name == "deadrise_deg")
+        """``ac`` with the parameters set to ``vector`` [file units] (derived ones last)."""
+        params = self.parameters
+        order = sorted(range(len(params)), key=lambda i: params[i].name in DERIVED)
         for i in order:
-            ac = self.parameters[i].set(ac, vector[i])
+            ac = params[i].set(ac, vector[i])
         return ac
 
 
-def write_values(path, updates: dict[tuple[str, str], float]) -> None:
-    """Rewrite scalar ``key = value`` lines of a TOML file in place, keeping its comments."""
-    text = Path(path).read_text()
-    lines = text.splitlines(keepends=True)
-    section = None
-    done = set()
-    for i, line in enumerate(lines):
-        m = re.match(r"\s*\[([^\]]+)\]", line)
-        if m:
-            section = m.group(1).strip()
-            continue
-        m = re.match(r"(\s*)([A-Za-z0-9_]+)(\s*=\s*)([^#\n]*?)(\s*(#.*)?)(\n?)$", line)
-        if m and (section, m.group(2)) in updates:
-            value = updates[(section, m.group(2))]
-            lines[i] = f"{m.group(1)}{m.group(2)}{m.group(3)}{value:.6g}{m.group(5)}{m.group(7)}"
-            done.add((section, m.group(2)))
-    missing = set(updates) - done
-    if missing:
-        raise KeyError(f"{path}: keys not found as scalar lines: {sorted(missing)}")
-    Path(path).write_text("".join(lines))
+def moves_hull_at_rest(names) -> bool:
+    """Whether moving these parameters can change the hull's offsets or its rest attitude
+    (and with them the Michell wave table built there)."""
+    free_sections = ("pilot", "propulsion", "aerodynamics", "hydrodynamics", "run")
+    return any(parameter(n).section not in free_sections for n in names)
+
+
+def write_values(path, updates: dict[str, float]) -> None:
+    """Rewrite scalar design values (``{"propulsion.thrust_scale": 1.02}``) in a TOML file in
+    place, keeping its comments and layout."""
+    import tomlkit
+
+    doc = tomlkit.parse(Path(path).read_text(encoding="utf-8"))
+    for name, value in updates.items():
+        p = parameter(name)
+        if name in DERIVED or _INDEXED.match(name) or p.key not in doc.get(p.section, {}):
+            raise KeyError(f"{path}: {name} is not a scalar line of the file")
+        doc[p.section][p.key] = float(f"{value:.6g}")
+    Path(path).write_text(tomlkit.dumps(doc), encoding="utf-8")
+
+
+__all__ = ["DERIVED", "DesignView", "Parameter", "known_names", "moves_hull_at_rest", "parameter",
+           "write_values"]

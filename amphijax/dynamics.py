@@ -3,29 +3,51 @@
 Translational states are written in the earth frame (distance x_e, altitude h of the CG, their
 rates) and attitude by pitch θ and rate q. This is Eq. (19) for φ = ψ = p = r = v = 0, only
 rotated: the water forces are earth-fixed (MODEL.md part 1), so the earth frame keeps them
-simple and avoids the body-axis coupling terms. The state also holds the elevator, the throttle,
-the two neuromuscular filters and the two visual-cue filters.
+simple and avoids the body-axis coupling terms. The rigid body is one named part of the state
+(:class:`amphijax.state.State`); the pilot's, the engines' and the monitors' parts live in their
+own modules.
 """
 
 import equinox as eqx
 import jax.numpy as jnp
+from jaxtyping import Array, Float
 
 from .aero import aero_forces
 from .constants import G, RHO_AIR, RHO_WATER
 from .hull import point_height
 from .hydro.forces import WaveTable, water_forces
-from .pilot import CueNoise, cue_input, elevator_command, neuromuscular_rates, pitch_reference, throttle_command
+from .pilot import CueNoise, cue_input, elevator_command, pitch_reference, throttle_command
 from .propulsion import engine_thrust
 from .smooth import smoothstep
 
-STATE_NAMES = (
-    "distance", "altitude", "forward_speed", "climb_rate", "pitch", "pitch_rate",
-    "elevator", "throttle", "nm_elevator", "nm_elevator_rate", "nm_throttle", "nm_throttle_rate",
-    "pitch_cue", "rate_cue", "pitch_error_integral", "pitch_lag1", "pitch_lag2",
-)
-(X, H, VX, VZ, TH, Q, DE, DP, NE, NED, NP, NPD, CT, CQ, EI, PL1, PL2) = range(len(STATE_NAMES))
-PORPOISING_LAG = 0.5  # time constant of the two pitch lags of the porpoising detector [s]
-N_STATES = len(STATE_NAMES)
+Scalar = Float[Array, ""]
+
+class RigidBody(eqx.Module):
+    """The aircraft as a rigid body in the vertical plane: CG in the earth frame, pitch."""
+
+    distance: Scalar  # x_e of the CG [m]
+    altitude: Scalar  # h, CG height above calm water [m]
+    forward_speed: Scalar  # dx_e/dt [m/s]
+    climb_rate: Scalar  # dh/dt [m/s]
+    pitch: Scalar  # θ, nose-up [rad]
+    pitch_rate: Scalar  # q [rad/s]
+
+    @property
+    def speed(self):
+        """|V| [m/s], with a 3e-5 m/s floor that keeps its gradient finite at rest."""
+        return jnp.sqrt(self.forward_speed**2 + self.climb_rate**2 + 1e-9)
+
+    @property
+    def flight_path(self):
+        """γ, the flight-path angle above the horizon [rad]."""
+        return jnp.arctan2(self.climb_rate, self.forward_speed)
+
+
+def rigid_body_rates(body: RigidBody, mass, pitch_inertia, forward, up, moment) -> RigidBody:
+    """Eq. (19) in the vertical plane: d/dt of the rigid body under the non-gravity force
+    (``forward``, ``up``, earth frame [N]) and the moment about the CG [N m]."""
+    return RigidBody(distance=body.forward_speed, altitude=body.climb_rate, forward_speed=forward / mass,
+                     climb_rate=up / mass - G, pitch=body.pitch_rate, pitch_rate=moment / pitch_inertia)
 
 
 class Forces(eqx.Module):
@@ -56,18 +78,21 @@ class TakeoffArgs(eqx.Module):
     liftoff_time: jnp.ndarray  # +inf on the water; sets the climb pitch reference afterwards
 
 
-def forces(t, y, args: TakeoffArgs) -> Forces:
+def forces(t, state, args: TakeoffArgs) -> Forces:
+    """Every load on the aircraft and the pilot's commands at time ``t`` [s] in ``state``
+    (an :class:`amphijax.state.State`); forces earth frame [N], moment about the CG [N m]."""
     ac = args.aircraft
     m = ac.mass
-    speed = jnp.sqrt(y[VX] ** 2 + y[VZ] ** 2 + 1e-9)
-    gamma = jnp.arctan2(y[VZ], y[VX])
-    alpha = y[TH] - gamma
-    water = water_forces(ac.hull, ac.hydro, args.table, m.cg_x, m.cg_z, y[H], y[TH], y[VX], y[VZ], y[Q],
-                         rho=RHO_WATER, points=args.points)
-    wing_h = point_height(ac.aero.wing_x, ac.aero.wing_z, m.cg_x, m.cg_z, y[H], y[TH])
-    a = aero_forces(ac.aero, speed, alpha, y[DE], y[Q], wing_h, rho=RHO_AIR)
-    thrust = engine_thrust(ac.propulsion, y[DP], speed)
-    phi = y[TH] + ac.propulsion.thrust_angle
+    b = state.body
+    speed = b.speed
+    gamma = b.flight_path
+    alpha = b.pitch - gamma
+    water = water_forces(ac.hull, ac.hydro, args.table, m.cg_x, m.cg_z, b.altitude, b.pitch, b.forward_speed,
+                         b.climb_rate, b.pitch_rate, rho=RHO_WATER, points=args.points)
+    wing_h = point_height(ac.aero.wing_x, ac.aero.wing_z, m.cg_x, m.cg_z, b.altitude, b.pitch)
+    a = aero_forces(ac.aero, speed, alpha, state.pilot.elevator, b.pitch_rate, wing_h, rho=RHO_AIR)
+    thrust = engine_thrust(ac.propulsion, state.engines.throttle, speed)
+    phi = b.pitch + ac.propulsion.thrust_angle
     forward = -a.drag * jnp.cos(gamma) - a.lift * jnp.sin(gamma) + thrust * jnp.cos(phi) + water.forward
     up = a.lift * jnp.cos(gamma) - a.drag * jnp.sin(gamma) + thrust * jnp.sin(phi) + water.up
     moment = a.moment + thrust * ac.propulsion.thrust_offset + water.moment
@@ -75,47 +100,15 @@ def forces(t, y, args: TakeoffArgs) -> Forces:
     blend = smoothstep((t - args.liftoff_time) / 3.0)
     ref_water = pitch_reference(p, speed)
     ref = ref_water + blend * (p.climb_pitch - ref_water)
-    elev = elevator_command(p, ref, y[CT], y[CQ], y[EI])
+    pc = state.pilot
+    elev = elevator_command(p, ref, pc.pitch_cue, pc.rate_cue, pc.pitch_error_integral)
     # the speed cue: multiplicative noise as for θ and q, unfiltered (the neuromuscular model and
     # the engine lag already low-pass the throttle)
     speed_cue = cue_input(p, speed, args.noise(t)[2])
     thr = throttle_command(p, ac.propulsion.idle_throttle, t, speed_cue)
     return Forces(forward=forward, up=up, moment=moment, water=water, lift=a.lift, drag=a.drag,
                   aero_moment=a.moment, thrust=thrust, elevator_cmd=elev, throttle_cmd=thr,
-                  pitch_ref=ref, airspeed=speed, flight_path=gamma, pitch=y[TH], thrust_line=phi)
-
-
-def vector_field(t, y, args: TakeoffArgs):
-    """dy/dt of the whole takeoff (paper Eqs. 19, 24, 25 and the cue filters)."""
-    ac = args.aircraft
-    f = forces(t, y, args)
-    m = ac.mass.mass
-    p = ac.pilot
-    noise = args.noise(t)
-    d_ne, d_ned = neuromuscular_rates(p, f.elevator_cmd, y[NE], y[NED])
-    d_np, d_npd = neuromuscular_rates(p, f.throttle_cmd, y[NP], y[NPD])
-    return jnp.stack([
-        y[VX],
-        y[VZ],
-        f.forward / m,
-        f.up / m - G,
-        y[Q],
-        f.moment / ac.mass.pitch_inertia,
-        (y[NE] - y[DE]) / p.elevator_lag,
-        (y[NP] - y[DP]) / ac.propulsion.lag,
-        d_ne, d_ned, d_np, d_npd,
-        p.cue_filter * (cue_input(p, y[TH], noise[0]) - y[CT]),
-        p.cue_filter * (cue_input(p, y[Q], noise[1]) - y[CQ]),
-        f.pitch_ref - y[CT],
-        (y[TH] - y[PL1]) / PORPOISING_LAG,
-        (y[PL1] - y[PL2]) / PORPOISING_LAG,
-    ])
-
-
-def pitch_oscillation(y):
-    """θ − 2·lag₁(θ) + lag₂(θ) [rad]: zero for constant or steadily ramping pitch, so that only
-    an oscillation (porpoising, periods of 1-3 s) or a sharp reversal shows."""
-    return y[TH] - 2.0 * y[PL1] + y[PL2]
+                  pitch_ref=ref, airspeed=speed, flight_path=gamma, pitch=b.pitch, thrust_line=phi)
 
 
 def load_factors(f: Forces, weight):

@@ -27,27 +27,52 @@ import numpy as np
 from jaxtyping import Array, Float
 
 from .constants import G, RHO_WATER
+from .parameters import param
 from .smooth import hermite_interp, soft_ramp, soft_relu
+from .validation import Field
 
 Scalar = Float[Array, ""]
 
 _TAN_FLOOR = float(np.tan(np.radians(0.5)))  # flat-bottom guard for 1/tan(deadrise)
 
+#: Smoothing kernels of the section drafts, by the name the aircraft file gives
+DRAFT_KERNELS = {"ramp": soft_ramp, "softplus": soft_relu}
+
 
 class Hull(eqx.Module):
-    """Hull offsets [m, rad] and step geometry. Array fields are differentiable."""
+    """Hull offsets [m, rad] and step geometry, section ``[hull]`` of the aircraft file.
 
-    station_x: Float[Array, " n"]  # station positions, strictly increasing [m]
-    keel_z: Float[Array, " n"]  # forebody keel line height [m]
-    chine_half_beam: Float[Array, " n"]  # chine half-beam [m]
-    deadrise: Float[Array, " n"]  # local deadrise [rad]
-    step_x: Scalar  # main step position [m]
-    step_depth: Scalar  # step depth at the keel [m]
-    afterbody_keel_angle: Scalar  # afterbody keel angle to the forebody keel [rad]
-    bow_curve_start_x: Scalar  # where the forebody keel starts to curve up (L_b ends) [m]
-    draft_smoothing: float = eqx.field(static=True, default=2e-3)  # section draft smoothing width [m]
-    draft_kernel: str = eqx.field(static=True, default="ramp")  # "ramp" (C³ polynomial) or "softplus"
-    quadrature_points: int = eqx.field(static=True, default=48)  # per body (fore and aft)
+    Array fields are differentiable; the quadrature (``quadrature_points`` per body) belongs to
+    the hull, so every force model of one takeoff integrates over the same sections.
+    """
+
+    station_x: Float[Array, " n"] = param("station_x_m", "m", kind="array", min_length=11,
+                                          doc="station positions, strictly increasing, stern to bow")
+    keel_z: Float[Array, " n"] = param("keel_z_m", "m", kind="array", min_length=11,
+                                       doc="forebody keel line height at each station")
+    chine_half_beam: Float[Array, " n"] = param(
+        "chine_half_beam_m", "m", kind="array", lo=0, open_lo=True, min_length=11, plausible=(0.01, 10.0),
+        hint="half-beams are in metres, not millimetres", doc="chine half-beam at each station")
+    deadrise: Float[Array, " n"] = param("deadrise_deg", "deg", kind="array", lo=0, hi=45, open_hi=True,
+                                         min_length=11, doc="local deadrise at each station")
+    step_x: Scalar = param("step_x_m", "m", doc="main step position, hull frame")
+    step_depth: Scalar = param("step_depth_m", "m", lo=0, plausible=(0.0, 2.0), hint="step depth is in metres",
+                               doc="step depth at the keel")
+    afterbody_keel_angle: Scalar = param("afterbody_keel_angle_deg", "deg", lo=0, hi=20,
+                                         doc="afterbody keel angle to the forebody keel")
+    bow_curve_start_x: Scalar = param("bow_curve_start_x_m", "m",
+                                      doc="where the forebody keel starts to curve up (L_b of Eq. 8 ends)")
+    draft_smoothing: float = param("draft_smoothing_m", "m", static=True, lo=1e-4, hi=0.05, required=False,
+                                   default=2e-3, doc="section draft smoothing width")
+    draft_kernel: str = param("draft_kernel", kind="str", static=True, choices=tuple(DRAFT_KERNELS),
+                              required=False, default="ramp",
+                              doc="smoothing of section drafts: C³ polynomial ramp or softplus")
+    quadrature_points: int = param("quadrature_points", kind="int", static=True, lo=8, hi=2000,
+                                   required=False, default=48, doc="Gauss-Legendre sections per body (fore, aft)")
+
+    #: keys the file may hold that the tree derives (checked, not stored)
+    derived_keys = {"chine_z_m": Field("array", "m", key="chine_z_m", required=False, min_length=11,
+                                       doc="chine height; derived from keel, half-beam and deadrise")}
 
     @property
     def beam(self) -> Scalar:
@@ -85,6 +110,7 @@ class HullPoints(eqx.Module):
     beam: Scalar  # chine beam at the step [m]
     step_deadrise: Scalar  # [rad]
     step_keel_z: Scalar  # forebody keel height at the step [m]
+    aft_count: int = eqx.field(static=True, default=0)  # the first aft_count points lie aft of the step
 
 
 def _gauss(n: int, a, b):
@@ -108,7 +134,7 @@ def hull_points(hull: Hull) -> HullPoints:
     tb = jnp.maximum(jnp.tan(hermite_interp(x, hull.station_x, hull.deadrise)), _TAN_FLOOR)
     zk = hermite_interp(hull.step_x, hull.station_x, hull.keel_z)
     return HullPoints(x=x, weight=w, keel_z=keel, half_beam=hb, tan_deadrise=tb, beam=hull.beam,
-                      step_deadrise=hull.step_deadrise, step_keel_z=zk)
+                      step_deadrise=hull.step_deadrise, step_keel_z=zk, aft_count=n)
 
 
 def point_height(x, z, x_cg, z_cg, altitude, pitch):
@@ -120,8 +146,6 @@ def point_horizontal(x, z, x_cg, z_cg, pitch):
     """Earth-frame horizontal offset, forward of the CG, of hull point (x, z) [m]."""
     return (x - x_cg) * jnp.cos(pitch) - (z - z_cg) * jnp.sin(pitch)
 
-
-DRAFT_KERNELS = {"ramp": soft_ramp, "softplus": soft_relu}
 
 
 def section_area_and_moment(depth, half_beam, tan_deadrise, width, kernel="ramp"):
@@ -205,7 +229,7 @@ def afterbody_surface(hull: Hull, x_cg, z_cg, altitude, pitch, points: HullPoint
     friction line b/4·tan β for a V wetted to the chines) and the wet topsides at keel + (m + d)/2.
     """
     p = hull_points(hull) if points is None else points
-    n = hull.quadrature_points  # the first n points lie aft of the step (see hull_points)
+    n = p.aft_count  # the points' own split, whatever hull they were made for (hull_points)
     x, kz, hb, tb, w = p.x[:n], p.keel_z[:n], p.half_beam[:n], p.tan_deadrise[:n], p.weight[:n]
     smooth = DRAFT_KERNELS[hull.draft_kernel]
     d = smooth(-point_height(x, kz, x_cg, z_cg, altitude, pitch) / jnp.cos(pitch), hull.draft_smoothing)

@@ -13,33 +13,89 @@ import jax.numpy as jnp
 import jax.random as jr
 from jaxtyping import Array, Float
 
+from .parameters import param
 from .smooth import hermite_interp, safe_sqrt, sat, smoothstep, soft_ramp
 
 Scalar = Float[Array, ""]
 
 
 class Pilot(eqx.Module):
-    pitch_gain: Scalar  # K_θ [rad/s per rad]
-    integral_gain: Scalar  # K_i on the attitude error (the pilot's trimming) [1/s]
-    rate_gain: Scalar  # K_q [rad per rad/s]
-    gain_reduction: Scalar  # f of Eq. (26) [-]
-    elevator_trim: Scalar  # preset elevator [rad]
-    elevator_limit: Scalar  # travel [rad]
-    elevator_lag: Scalar  # τ_e [s]
-    nm_frequency: Scalar  # ω_n of Eq. (25) [rad/s]
-    nm_damping: Scalar  # ζ of Eq. (25) [-]
-    cue_filter: Scalar  # ω_f of the cue low-pass [rad/s]
-    dvarv: Scalar  # variance of the multiplicative cue noise [-]
-    reference_speed: Float[Array, " k"]  # pitch-reference table speeds [m/s]
-    reference_pitch: Float[Array, " k"]  # θ_r(V) [rad]
-    throttle_ramp_time: Scalar  # idle to full power [s]
-    throttle_reduce_time: Scalar  # start of the power reduction [s]
-    throttle_reduced: Scalar  # reduced throttle [-]
-    climb_pitch: Scalar  # pitch held after liftoff [rad]
-    speed_gain: Scalar  # K_V, throttle per m/s of speed error [1/(m/s)]
-    speed_reference_time: Float[Array, " m"]  # V_r(t) table times [s]
-    speed_reference: Float[Array, " m"]  # V_r(t), the planned speed [m/s]
-    cue_noise_rate: float = eqx.field(static=True, default=20.0)  # noise samples per second [Hz]
+    """The pilot's gains, limits, lags, cue noise and schedules, section ``[pilot]``."""
+
+    pitch_gain: Scalar = param("pitch_gain", lo=0, hi=100, doc="K_θ [rad/s per rad]")
+    rate_gain: Scalar = param("rate_gain", lo=0, hi=100, doc="K_q [rad per rad/s]")
+    integral_gain: Scalar = param("pitch_integral_gain_per_s", "1/s", lo=0, hi=10,
+                                  doc="K_i on the attitude error (the pilot's trimming)")
+    gain_reduction: Scalar = param("gain_reduction", lo=0, open_lo=True, hi=1, doc="f of Eq. 26")
+    elevator_trim: Scalar = param("elevator_trim_deg", "deg", lo=-30, hi=30, doc="preset elevator")
+    elevator_limit: Scalar = param("elevator_limit_deg", "deg", lo=1, hi=45, doc="elevator travel")
+    elevator_lag: Scalar = param("elevator_lag_s", "s", lo=0, open_lo=True, hi=5, doc="τ_e")
+    nm_frequency: Scalar = param("neuromuscular_frequency_rad_s", "rad/s", lo=0, open_lo=True, hi=100,
+                                 doc="ω_n of Eq. 25")
+    nm_damping: Scalar = param("neuromuscular_damping", lo=0, open_lo=True, hi=5, doc="ζ of Eq. 25")
+    cue_filter: Scalar = param("cue_filter_rad_s", "rad/s", lo=0, open_lo=True, hi=200,
+                               doc="ω_f of the visual-cue low-pass")
+    dvarv: Scalar = param("dvarv", lo=0, hi=1, doc="variance of the multiplicative cue noise")
+    reference_speed: Float[Array, " k"] = param("pitch_reference_speed_mps", "m/s", kind="array", lo=0,
+                                                min_length=3, doc="pitch-reference table speeds")
+    reference_pitch: Float[Array, " k"] = param("pitch_reference_deg", "deg", kind="array", lo=-5, hi=20,
+                                                min_length=3, doc="θ_r(V), the pitch reference")
+    throttle_ramp_time: Scalar = param("throttle_ramp_time_s", "s", lo=0, open_lo=True,
+                                       doc="idle to full power")
+    throttle_reduce_time: Scalar = param("throttle_reduce_time_s", "s", lo=0, open_lo=True,
+                                         doc="start of the power reduction")
+    throttle_reduced: Scalar = param("throttle_reduced", lo=0, hi=1, doc="reduced throttle")
+    climb_pitch: Scalar = param("climb_pitch_deg", "deg", lo=-5, hi=20, doc="pitch held after liftoff")
+    speed_gain: Scalar = param("speed_gain_per_mps", "1/(m/s)", lo=0, hi=10, required=False, default=0.0,
+                               doc="K_V, throttle per m/s of speed error; 0 flies the schedule alone")
+    speed_reference_time: Float[Array, " m"] = param("speed_reference_time_s", "s", kind="array", lo=0,
+                                                     min_length=2, required=False, default=[0.0, 60.0],
+                                                     doc="V_r(t) table times")
+    speed_reference: Float[Array, " m"] = param("speed_reference_mps", "m/s", kind="array", lo=0, min_length=2,
+                                                required=False, default=[0.0, 0.0],
+                                                doc="V_r(t), the planned speed")
+    cue_noise_rate: float = param("cue_noise_rate_hz", "Hz", static=True, lo=1, hi=200, required=False,
+                                  default=20.0, doc="cue-noise samples per second")
+
+
+class PilotState(eqx.Module):
+    """The pilot's and the controls' states: elevator, neuromuscular filters, visual cues."""
+
+    elevator: Scalar  # δ_e, nose-up positive [rad]
+    nm_elevator: Scalar  # neuromuscular output on the elevator [rad]
+    nm_elevator_rate: Scalar  # [rad/s]
+    nm_throttle: Scalar  # neuromuscular output on the throttle [-]
+    nm_throttle_rate: Scalar  # [1/s]
+    pitch_cue: Scalar  # 𝒱(θ), the filtered pitch cue [rad]
+    rate_cue: Scalar  # 𝒱(q), the filtered pitch-rate cue [rad/s]
+    pitch_error_integral: Scalar  # ∫(θ_r − 𝒱(θ)) dt [rad s]
+
+
+def steady_pilot_state(pilot: Pilot, elevator, throttle, pitch, pitch_rate=0.0) -> PilotState:
+    """The pilot at rest: elevator and throttle held, cues equal to the true pitch and rate."""
+    z = jnp.zeros_like(jnp.asarray(pitch))
+    return PilotState(elevator=elevator, nm_elevator=elevator, nm_elevator_rate=z, nm_throttle=throttle,
+                      nm_throttle_rate=z, pitch_cue=pitch, rate_cue=z + pitch_rate, pitch_error_integral=z)
+
+
+def pilot_rates(pilot: Pilot, s: PilotState, *, elevator_cmd, throttle_cmd, pitch_ref, pitch, pitch_rate,
+                noise) -> PilotState:
+    """d/dt of the pilot's states (paper Eqs. 25-26 and the cue filters).
+
+    The elevator lags the neuromuscular output with τ_e; each neuromuscular filter is
+    :func:`neuromuscular_rates`; the cues are first-order low-passes (ω_f) of the noisy true
+    pitch and rate (:func:`cue_input`); the integral is that of the attitude error.
+    ``noise``: the θ and q standard normals at this time.
+    """
+    d_ne, d_ned = neuromuscular_rates(pilot, elevator_cmd, s.nm_elevator, s.nm_elevator_rate)
+    d_np, d_npd = neuromuscular_rates(pilot, throttle_cmd, s.nm_throttle, s.nm_throttle_rate)
+    return PilotState(
+        elevator=(s.nm_elevator - s.elevator) / pilot.elevator_lag,
+        nm_elevator=d_ne, nm_elevator_rate=d_ned, nm_throttle=d_np, nm_throttle_rate=d_npd,
+        pitch_cue=pilot.cue_filter * (cue_input(pilot, pitch, noise[0]) - s.pitch_cue),
+        rate_cue=pilot.cue_filter * (cue_input(pilot, pitch_rate, noise[1]) - s.rate_cue),
+        pitch_error_integral=pitch_ref - s.pitch_cue,
+    )
 
 
 def pitch_reference(pilot: Pilot, speed):

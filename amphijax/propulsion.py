@@ -4,19 +4,40 @@ import equinox as eqx
 import jax.numpy as jnp
 from jaxtyping import Array, Float
 
+from .parameters import param
+
 Scalar = Float[Array, ""]
 
 
 class Propulsion(eqx.Module):
-    engine_count: int = eqx.field(static=True)
-    shaft_power: Scalar  # per engine [W]
-    propeller_efficiency: Scalar  # η_p [-]
-    static_thrust: Scalar  # per engine at full power [N]
-    thrust_scale: Scalar  # installed-thrust factor (calibrated) [-]
-    idle_throttle: Scalar  # ground-idle throttle [-]
-    lag: Scalar  # τ_p [s]
-    thrust_angle: Scalar  # φ_T, nose-up to the hull x-axis [rad]
-    thrust_offset: Scalar  # l_T, thrust line below the CG positive [m]
+    """Turboprop engines and their lag, section ``[propulsion]``."""
+
+    shaft_power: Scalar = param("shaft_power_kw", "kW", lo=0, open_lo=True, plausible=(10.0, 2e4),
+                                hint="power is in kilowatts per engine", doc="shaft power per engine")
+    propeller_efficiency: Scalar = param("propeller_efficiency", lo=0.1, hi=0.95, doc="η_p")
+    static_thrust: Scalar = param("static_thrust_kn", "kN", lo=0, open_lo=True, plausible=(0.5, 500.0),
+                                  hint="static thrust is in kilonewtons per engine",
+                                  doc="static thrust per engine at full power")
+    thrust_scale: Scalar = param("thrust_scale", lo=0.2, hi=3.0, doc="installed-thrust factor (calibrated)")
+    idle_throttle: Scalar = param("idle_throttle", lo=0, hi=1, doc="ground-idle throttle")
+    lag: Scalar = param("throttle_lag_s", "s", lo=0, open_lo=True, hi=20, doc="engine lag τ_p")
+    thrust_angle: Scalar = param("thrust_angle_deg", "deg", lo=-15, hi=15, doc="φ_T, nose-up to the hull x-axis")
+    thrust_offset: Scalar = param("thrust_offset_m", "m", lo=-20, hi=20, doc="thrust line below the CG, positive")
+    engine_count: int = param("engine_count", kind="int", static=True, lo=1, hi=16, doc="number of engines")
+
+
+class EngineState(eqx.Module):
+    """The engines' state: the throttle they have reached, after the lag of Eq. 24."""
+
+    throttle: Scalar  # δ_p [-]
+
+
+def engine_rates(prop: Propulsion, s: EngineState, lever) -> EngineState:
+    """d/dt of the engines' state: a first-order lag τ_p to the throttle lever (paper Eq. 24).
+
+    ``lever``: the lever position [-], the pilot's neuromuscular output on the throttle.
+    """
+    return EngineState(throttle=(lever - s.throttle) / prop.lag)
 
 
 def engine_thrust(prop: Propulsion, throttle, airspeed):

@@ -8,46 +8,52 @@ quantity (about 4x each, benchmarks/grad_cost.py); ``mode="reverse"``
 (RecursiveCheckpointAdjoint) is the choice for many parameters.
 """
 
-import dataclasses
-
 import equinox as eqx
 import jax
 import jax.numpy as jnp
 import numpy as np
 
 from .design import DesignView
-from .simulate import SolverOptions, simulate
+from .options import Accuracy, Differentiation
+from .solve import simulate
 
 QUANTITIES = (
     ("liftoff_distance_m", "m"),
     ("liftoff_time_s", "s"),
     ("screen_distance_m", "m"),
 )
-DEFAULT_DESIGN = ("step_position_m", "deadrise_deg", "cg_x_m", "cg_z_m", "pitch_gain", "rate_gain",
-                  "pitch_integral_gain_per_s", "speed_gain_per_mps")
-# Gradient checks need the discrete solve close to the exact one: tight tolerances.
-CHECK_OPTIONS = SolverOptions(rtol=1e-10, atol=1e-12, history_dt=0.0, max_steps=16384)
+DEFAULT_DESIGN = ("hull.step_x_m", "hull.step_deadrise_deg", "mass.cg_x_m", "mass.cg_z_m", "pilot.pitch_gain",
+                  "pilot.rate_gain", "pilot.pitch_integral_gain_per_s", "pilot.speed_gain_per_mps")
+#: Gradient checks need the discrete solve close to the exact one: tight tolerances.
+CHECK_ACCURACY = Accuracy(rtol=1e-10, atol=1e-12, max_steps=16384)
 
 
-def performance(ac, options=CHECK_OPTIONS):
+def performance(ac, accuracy=CHECK_ACCURACY, differentiation=Differentiation()):
     """(liftoff distance [m], liftoff time [s], distance to the screen [m]) and the status."""
-    r = simulate(ac, options=options)
+    r = simulate(ac, accuracy=accuracy, differentiation=differentiation)
     return jnp.stack([r.liftoff_distance, r.liftoff_time, r.screen_distance]), r.status
 
 
-def design_jacobian(ac, names=DEFAULT_DESIGN, options=CHECK_OPTIONS, mode="forward"):
+def design_jacobian(ac, names=DEFAULT_DESIGN, accuracy=CHECK_ACCURACY, mode="forward"):
     """Values, Jacobian d(quantity)/d(parameter) in file units, and the status.
 
-    ``mode``: "forward" (jacfwd, one pass for all quantities) or "reverse" (jacrev).
+    Args:
+        ac: the aircraft.
+        names: design names (:mod:`amphijax.design`).
+        accuracy: the solve's accuracy (tight by default, for gradient checks).
+        mode: "forward" (jacfwd, one pass for all quantities) or "reverse" (jacrev).
+
+    Returns:
+        (view, values [k], quantities [3], Jacobian [3, k], status value).
     """
     if mode not in ("forward", "reverse"):
         raise ValueError(f"mode must be 'forward' or 'reverse', got {mode!r}")
     view = DesignView(names)
     v0 = view.values(ac)
-    options = dataclasses.replace(options, adjoint=mode)
+    differentiation = Differentiation(mode=mode)
 
     def f(v):
-        q, status = performance(view.apply(ac, v), options)
+        q, status = performance(view.apply(ac, v), accuracy, differentiation)
         return q, (q, status)
 
     jacobian = jax.jacfwd if mode == "forward" else jax.jacrev
@@ -55,9 +61,9 @@ def design_jacobian(ac, names=DEFAULT_DESIGN, options=CHECK_OPTIONS, mode="forwa
     return view, np.asarray(v0), np.asarray(values), np.asarray(jac), int(status)
 
 
-def finite_difference_jacobian(ac, view, v0, options=CHECK_OPTIONS, relative_step=1e-5):
-    """Central finite differences of the same quantities, one parameter at a time."""
-    run = eqx.filter_jit(lambda v: performance(view.apply(ac, v), options)[0])
+def finite_difference_jacobian(ac, view, v0, accuracy=CHECK_ACCURACY, relative_step=1e-5):
+    """Central finite differences of the same quantities, one parameter at a time [3, k]."""
+    run = eqx.filter_jit(lambda v: performance(view.apply(ac, v), accuracy)[0])
     cols = []
     for i, v in enumerate(v0):
         h = relative_step * max(abs(float(v)), 1.0)

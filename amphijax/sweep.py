@@ -30,7 +30,7 @@ them) and spread over the devices:
   ``shard_map``). Independent of batch and chunk size, but not bit-identical to the one-device
   run (measured: a few 1e-10 relative in liftoff distance).
 
-For a fixed ``lanes``, dtype and :class:`SolverOptions` the "devices" result is reproducible
+For a fixed ``lanes``, dtype and :class:`amphijax.options.Accuracy` the "devices" result is reproducible
 bit for bit (tests/test_sweep.py, float64); ``lanes`` itself changes the last bits.
 
 Multi-host: after ``jax.distributed.initialize`` every process calls :func:`sweep` with the same
@@ -39,7 +39,6 @@ arguments (SPMD); each runs the blocks of its own devices and all get the whole 
 
 from __future__ import annotations
 
-import importlib
 import math
 import os
 from dataclasses import dataclass, field, fields
@@ -49,15 +48,13 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from .design import DesignView
+from .design import DesignView, moves_hull_at_rest
+from .options import Accuracy
+from .solve import rest_wave_table, simulate
+from .status import LABELS, Status
 
-_sim = importlib.import_module("amphijax.simulate")  # the package attribute is the function
-
-SolverOptions = _sim.SolverOptions
-STATUS = _sim.STATUS
-
-#: Options for large sweeps: histories off; with cue noise, constant Tsit5 steps at the 20 Hz
-#: noise knots (SolverOptions.fixed_step; porpoising is still detected: it is an event of the
+#: Accuracy for large sweeps: with cue noise, constant Tsit5 steps at the 20 Hz
+#: noise knots (Accuracy.fixed_step; porpoising is still detected: it is an event of the
 #: solve); without noise adaptive at rtol 1e-3. Against rtol 1e-8, on 128 noisy takeoffs
 #: (dvarv 0.05, float64) the liftoff distance differs by 2.0e-4 (median) and 9e-4 (90th
 #: percentile) relative, the screen distance by 1.0e-4 and 2.7e-4; a few samples with a grazing
@@ -65,7 +62,7 @@ STATUS = _sim.STATUS
 #: 0.01 m, far inside its standard error (1.7 m) and the 2.6 % spread the noise itself causes.
 #: Adaptive rtol 1e-3 gives the same agreement 1.35x slower. Noise-free takeoffs agree with SciPy
 #: at 1e-10 within 5e-4 (benchmarks/peer_scipy.py).
-SWEEP_OPTIONS = SolverOptions(rtol=1e-3, atol=1e-5, history_dt=0.0, fixed_step=True)
+SWEEP_ACCURACY = Accuracy(rtol=1e-3, atol=1e-5, fixed_step=True)
 
 #: Takeoffs compiled side by side per call. Wider blocks gain little per takeoff on a CPU (1024
 #: was about 15 % faster than 64 in one measurement) and make every element of a block wait for
@@ -78,10 +75,6 @@ DEFAULT_CHUNK = 4096
 #: Scalar results per takeoff, in SI units and radians (TakeoffResult's fields).
 INDICATORS = ("liftoff_time", "liftoff_distance", "liftoff_speed", "liftoff_pitch", "screen_time",
               "screen_distance", "screen_speed", "max_speed")
-
-# design parameters that leave the hull's rest attitude (hence the Michell table) unchanged
-_TABLE_FREE_SECTIONS = ("pilot", "propulsion", "aerodynamics")
-_TABLE_FREE_NAMES = ("form_factor", "pitch_damping_cmqw", "bow_coefficient_deg", "wave_resistance_factor")
 
 
 @dataclass(frozen=True)
@@ -109,7 +102,7 @@ def stack(aircraft_list) -> Stacked:
 class SweepResult:
     """Per-element results as NumPy arrays of length N (SI units, radians)."""
 
-    status: np.ndarray  # int, index into amphijax.STATUS
+    status: np.ndarray  # int, the value of an amphijax.Status
     liftoff_time: np.ndarray
     liftoff_distance: np.ndarray
     liftoff_speed: np.ndarray
@@ -127,13 +120,13 @@ class SweepResult:
     @property
     def ok(self) -> np.ndarray:
         """Mask of takeoffs that lifted off and reached the screen height."""
-        return self.status == _sim.LIFTED_OFF
+        return self.status == Status.LIFTED_OFF
 
     def fractions(self) -> dict[str, float]:
         """Fraction of the batch in each status (every status listed, zeros included)."""
         n = max(len(self), 1)
-        counts = np.bincount(self.status.astype(np.int64), minlength=len(STATUS))
-        return {STATUS[i]: float(counts[i]) / n for i in range(len(STATUS))}
+        counts = np.bincount(self.status.astype(np.int64), minlength=len(LABELS))
+        return {LABELS[i]: float(counts[i]) / n for i in range(len(LABELS))}
 
     def arrays(self) -> dict[str, np.ndarray]:
         return {f.name: getattr(self, f.name) for f in fields(self) if f.name != "info"}
@@ -158,55 +151,41 @@ def make_mesh(devices=None):
     return Mesh(np.asarray(devices), ("batch",), axis_types=(AxisType.Auto,))
 
 
-def table_depends_on(names) -> bool:
-    """Whether moving these design parameters changes the hull's rest attitude or offsets."""
-    from .design import PARAMETERS
-
-    for n in names:
-        p = PARAMETERS[n]
-        if p.section not in _TABLE_FREE_SECTIONS and n not in _TABLE_FREE_NAMES:
-            return True
-    return False
-
-
 def _is_key_array(x) -> bool:
     return hasattr(x, "dtype") and jnp.issubdtype(x.dtype, jax.dtypes.prng_key)
 
 
-def _element_fn(view, options, *, noisy, impl, table_per_element, outputs):
-    """One takeoff as vmapped by :func:`sweep`: (aircraft, key data, design vector, shared table)
-    -> dict of scalars."""
+class SweepElement(eqx.Module):
+    """One takeoff as :func:`sweep` vmaps it: (aircraft, table, key data, design vector) -> dict
+    of scalars, the aircraft after the table when it is a batch (``stacked``). A Module of
+    static fields, so the compiled block is cached by them."""
 
-    def one(ac, key_data, values, table):
-        if view is not None:
-            ac = view.apply(ac, values)
-        if table_per_element:
-            table = _sim.rest_wave_table(ac)
-        key = jax.random.wrap_key_data(key_data, impl=impl) if noisy else None
-        r = _sim.simulate(ac, key=key, table=table, options=options)
-        return {k: getattr(r, k) for k in outputs}
+    view: DesignView | None
+    accuracy: Accuracy
+    noisy: bool = eqx.field(static=True)
+    impl: str | None = eqx.field(static=True)
+    table_per_element: bool = eqx.field(static=True)
+    outputs: tuple = eqx.field(static=True)
+    stacked: bool = eqx.field(static=True, default=False)
 
-    return one
+    def __call__(self, first, second, key_data, values):
+        ac, table = (second, first) if self.stacked else (first, second)
+        if self.view is not None:
+            ac = self.view.apply(ac, values)
+        if self.table_per_element:
+            table = rest_wave_table(ac)
+        key = jax.random.wrap_key_data(key_data, impl=self.impl) if self.noisy else None
+        r = simulate(ac, key=key, table=table, accuracy=self.accuracy)
+        return {k: getattr(r, k) for k in self.outputs}
 
 
-_COMPILED: dict = {}
-
-
-def compiled_block(name, make_element, in_axes, cache_key, sharding=None):
-    """``jit(vmap(element))`` of one block, traced once per ``(name, cache_key, sharding)``."""
-    key = (name, cache_key, in_axes, sharding)
-    fn = _COMPILED.get(key)
-    if fn is None:
-        vm = jax.vmap(make_element(), in_axes=in_axes)
-        if sharding is None:
-            fn = eqx.filter_jit(vm)
-        else:
-            def call(*args):
-                return jax.lax.with_sharding_constraint(vm(*args), sharding)
-
-            fn = eqx.filter_jit(call)
-        _COMPILED[key] = fn
-    return fn
+@eqx.filter_jit
+def _run_block(element, in_axes, sharding, *args):
+    """``vmap(element)`` over one block (compiled once per element, axes and sharding)."""
+    out = jax.vmap(element, in_axes=in_axes)(*args)
+    if sharding is not None:
+        out = jax.lax.with_sharding_constraint(out, sharding)
+    return out
 
 
 def _put_tree(tree, put):
@@ -245,16 +224,16 @@ def _gather_blocks(arrays, owned):
     return out
 
 
-def map_blocks(name, make_element, *, shared, per_element, n, cache_key, lanes=DEFAULT_LANES,
-               chunk_size=DEFAULT_CHUNK, devices=None, placement="devices", progress=None, desc="sweep"):
+def map_blocks(element, *, shared, per_element, n, lanes=DEFAULT_LANES, chunk_size=DEFAULT_CHUNK,
+               devices=None, placement="devices", progress=None, desc="sweep"):
     """Evaluate ``vmap(element)(*shared, *per_element)`` over n elements in fixed-width blocks.
 
-    ``make_element()`` returns the single-element function ``f(*shared, *per_element_rows)``
-    whose output is a dict of arrays; ``shared``: a tuple of pytrees broadcast to every element
-    (a batched pytree goes in ``per_element`` instead); ``per_element``: a tuple of host pytrees
-    with leading axis n. ``cache_key`` must identify ``make_element``'s closure (options,
-    design names...). Returns (dict of NumPy arrays with leading axis n, info dict). See the
-    module docstring for ``lanes``, ``chunk_size``, ``devices`` and ``placement``.
+    ``element``: an ``eqx.Module`` called as ``element(*shared, *per_element_rows)`` whose output
+    is a dict of arrays; its compiled block is cached by its static fields. ``shared``: a tuple
+    of pytrees broadcast to every element (a batched pytree goes in ``per_element`` instead);
+    ``per_element``: a tuple of host pytrees with leading axis n. Returns (dict of NumPy arrays
+    with leading axis n, info dict). See the module docstring for ``lanes``, ``chunk_size``,
+    ``devices`` and ``placement``.
     """
     import time
 
@@ -275,7 +254,6 @@ def map_blocks(name, make_element, *, shared, per_element, n, cache_key, lanes=D
         batch_sharding = NamedSharding(mesh, P("batch"))
         rep = NamedSharding(mesh, P())
         shared_on = {None: tuple(_put_tree(t, lambda x: _global(x, rep)) for t in shared)}
-        owners = None
     else:
         width = lanes
         batch_sharding = None
@@ -283,7 +261,10 @@ def map_blocks(name, make_element, *, shared, per_element, n, cache_key, lanes=D
         if not local:
             raise ValueError("none of the given devices belongs to this process")
         shared_on = {d: tuple(_put_tree(t, lambda x, d=d: jax.device_put(x, d)) for t in shared) for d in local}
-    fn = compiled_block(name, make_element, in_axes, cache_key, batch_sharding)
+
+    def fn(*args):
+        return _run_block(element, in_axes, batch_sharding, *args)
+
     per_chunk = max(1, math.ceil(chunk_size / width))  # blocks per chunk
     n_blocks = math.ceil(n / width)
     n_chunks = math.ceil(n_blocks / per_chunk)
@@ -343,7 +324,7 @@ def sweep(
     design: DesignView | list | tuple | None = None,
     values=None,
     table=None,
-    options: SolverOptions = SWEEP_OPTIONS,
+    accuracy: Accuracy = SWEEP_ACCURACY,
     lanes: int = DEFAULT_LANES,
     chunk_size: int = DEFAULT_CHUNK,
     devices=None,
@@ -360,7 +341,7 @@ def sweep(
     per element. N is the common leading length of whichever of these are batched.
     ``table``: a Michell wave table to share; by default it is computed once when the hull and
     the mass properties are the same for every element, and per element otherwise.
-    ``options``: solver options (default :data:`SWEEP_OPTIONS`, histories off). ``lanes``:
+    ``accuracy``: the solve's accuracy (default :data:`SWEEP_ACCURACY`). ``lanes``:
     takeoffs per compiled call (per device with ``placement="mesh"``); results are independent
     of batch, chunk and device count for a fixed ``lanes`` (module docstring). ``chunk_size``:
     elements in flight at once. ``devices``: the devices to use (default: all, every process).
@@ -409,43 +390,24 @@ def sweep(
         proto = jax.tree.map(lambda x: x[0], tree)
     else:
         proto = tree
-        table_per_element = table is None and view is not None and table_depends_on(view.names)
+        table_per_element = table is None and view is not None and moves_hull_at_rest(view.names)
     if table is None and not table_per_element:
-        table = eqx.filter_jit(_sim.rest_wave_table)(proto)
+        table = eqx.filter_jit(rest_wave_table)(proto)
     dtype = jnp.result_type(jax.tree.leaves(eqx.filter(proto, eqx.is_inexact_array))[0])
     noisy = keys is not None
     impl = str(jax.random.key_impl(keys)) if noisy else None
     key_host = np.asarray(jax.random.key_data(keys)) if noisy else np.zeros((n, 2), np.uint32)
     val_host = values.astype(dtype) if view is not None else np.zeros((n, 0), dtype)
-    outputs = tuple(outputs)
-    names = None if view is None else view.names
-
-    def make_element():
-        one = _element_fn(view, options, noisy=noisy, impl=impl, table_per_element=table_per_element,
-                          outputs=outputs)
-        if batched_ac:
-            return lambda tb, ac, kd, v: one(ac, kd, v, tb)
-        return lambda ac, tb, kd, v: one(ac, kd, v, tb)
-
+    element = SweepElement(view=view, accuracy=accuracy, noisy=noisy, impl=impl,
+                           table_per_element=table_per_element, outputs=tuple(outputs), stacked=batched_ac)
     if batched_ac:
-        shared, per_element = (table,), (eqx.filter(tree, eqx.is_array), key_host, val_host)
-        static = eqx.filter(tree, eqx.is_array, inverse=True)
-
-        def make_element_stacked():  # recombine the batched array leaves with the static fields
-            f = make_element()
-            return lambda tb, dyn, kd, v: f(tb, eqx.combine(dyn, static), kd, v)
-
-        maker = make_element_stacked
+        shared, per_element = (table,), (tree, key_host, val_host)
     else:
         shared, per_element = (tree, table), (key_host, val_host)
-        maker = make_element
-    cache_key = ("sweep", names, options, noisy, impl, table_per_element, batched_ac, outputs,
-                 jax.tree.structure(tree) if batched_ac else None)
-    arrays, info = map_blocks("sweep", maker, shared=shared, per_element=per_element, n=n, cache_key=cache_key,
-                              lanes=lanes, chunk_size=chunk_size, devices=devices, placement=placement,
-                              progress=progress)
+    arrays, info = map_blocks(element, shared=shared, per_element=per_element, n=n, lanes=lanes,
+                              chunk_size=chunk_size, devices=devices, placement=placement, progress=progress)
     full = {f.name: arrays.get(f.name, np.full(n, np.nan)) for f in fields(SweepResult) if f.name != "info"}
     full["status"] = np.asarray(full["status"]).astype(np.int64) if "status" in arrays else np.zeros(n, np.int64)
-    info.update({"dtype": str(dtype), "rtol": options.rtol, "atol": options.atol, "noisy": noisy,
+    info.update({"dtype": str(dtype), "rtol": accuracy.rtol, "atol": accuracy.atol, "noisy": noisy,
                  "table_per_element": table_per_element})
     return SweepResult(**full, info=info)

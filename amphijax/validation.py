@@ -28,7 +28,7 @@ def _short(value) -> str:
     return text if len(text) <= 60 else text[:57] + "..."
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Field:
     """One key of an aircraft file."""
 
@@ -45,6 +45,10 @@ class Field:
     hint: str = ""  # what an implausible value probably means
     choices: tuple = field(default_factory=tuple)
     min_length: int = 0
+    key: str = ""  # the file key (set by amphijax.parameters.param)
+    scale: float = 1.0  # file unit -> SI factor
+    static: bool = False  # a static field of its Module (switch or size)
+    values: dict | None = None  # a "str" key mapped to another field value
 
 
 def _bounds_text(f: Field) -> str:

@@ -14,6 +14,7 @@ import numpy as np
 from jaxtyping import Array, Float
 
 from ..constants import G, NU_WATER, RHO_WATER
+from ..parameters import param
 from ..hull import (Hull, HullPoints, afterbody_surface, hull_points, hydrostatics, point_height, point_horizontal,
                     wetted_lengths)
 from ..smooth import hermite_interp, soft_min, soft_relu, soft_step
@@ -27,16 +28,25 @@ Scalar = Float[Array, ""]
 
 
 class HydroCoefficients(eqx.Module):
-    form_factor: Scalar  # k of Eq. (13) [-]
-    bow_coefficient: Scalar  # k_b of Eq. (8) [rad]
-    pitch_damping: Scalar  # C_mqw of Eq. (18) [-]
-    hull_roughness: Scalar  # k_s [m]
-    wave_factor: Scalar  # multiplies Michell's R_wa: thin-ship theory under-predicts beamy hulls [-]
-    wave_rise: bool = eqx.field(static=True, default=True)  # Eq. (5) on λ
-    pressure_drag: bool = eqx.field(static=True, default=True)  # L_w tan τ in R_w
-    wave_resistance: bool = eqx.field(static=True, default=True)  # Michell R_wa
-    heave_damping: bool = eqx.field(static=True, default=True)  # sink rate in the trim
-    afterbody_friction: bool = eqx.field(static=True, default=False)  # friction of the wetted afterbody
+    """Hull-water model coefficients and switches, section ``[hydrodynamics]``."""
+
+    form_factor: Scalar = param("form_factor", lo=0, hi=2, doc="viscous form factor k of Eq. 13")
+    bow_coefficient: Scalar = param("bow_coefficient_deg", "deg", lo=-20, hi=20, doc="k_b of Eq. 8")
+    pitch_damping: Scalar = param("pitch_damping_cmqw", lo=-100, hi=0, doc="C_mqw of Eq. 18, negative")
+    hull_roughness: Scalar = param("hull_roughness_um", "um", lo=0, hi=2000, required=False, default=150.0,
+                                   doc="equivalent sand roughness k_s of the hull")
+    wave_factor: Scalar = param("wave_resistance_factor", lo=0, hi=10, required=False, default=1.0,
+                                doc="factor on Michell's R_wa (thin-ship theory under-predicts beamy hulls)")
+    heave_damping: bool = param("heave_damping", kind="bool", static=True, required=False, default=True,
+                                doc="sink rate in the planing trim")
+    wave_rise: bool = param("wave_rise", kind="str", static=True, values={"eq5": True, "none": False},
+                            required=False, default="eq5", doc="Eq. 5 wave rise on λ, or none")
+    pressure_drag: bool = param("pressure_drag", kind="bool", static=True, required=False, default=True,
+                                doc="L_w tan τ in the resistance")
+    wave_resistance: bool = param("wave_resistance", kind="bool", static=True, required=False, default=True,
+                                  doc="Michell wave resistance R_wa")
+    afterbody_friction: bool = param("afterbody_friction", kind="bool", static=True, required=False, default=False,
+                                     doc="friction of the wetted afterbody (not in the paper's Eq. 11)")
 
 
 # Froude-number grid of the wave-resistance table (length Froude number on the static waterline)

@@ -1,0 +1,72 @@
+"""The ``amphijax`` command: takeoff, sensitivity, montecarlo, hydrostatics, planing.
+
+A thin layer over the library: each command parses its arguments, calls :mod:`amphijax` and
+prints. Bad input exits with code 2 and one clear line (no traceback unless ``--debug``).
+"""
+
+import argparse
+import sys
+
+from . import montecarlo, takeoff
+from ._common import finite, finite_positive
+from .hydrostatics import cmd_hydrostatics
+from .planing import cmd_planing
+from .sensitivity import cmd_sensitivity
+
+
+def build_parser():
+    """The argument parser of every command."""
+    p = argparse.ArgumentParser(prog="amphijax", description="Differentiable water-takeoff simulation of flying boats")
+    p.add_argument("--debug", action="store_true", help="show tracebacks")
+    sub = p.add_subparsers(dest="command", required=True)
+
+    takeoff.add_parser(sub)
+
+    se = sub.add_parser("sensitivity", help="gradients of liftoff distance, time and screen distance")
+    se.add_argument("aircraft", nargs="?", default="ag600-class")
+    se.add_argument("--check", action="store_true", help="add central finite differences (float64)")
+    se.add_argument("--json", action="store_true")
+    se.add_argument("--out", help="directory for tornado.png")
+    se.set_defaults(func=cmd_sensitivity)
+
+    montecarlo.add_parser(sub)
+
+    h = sub.add_parser("hydrostatics", help="draft and trim at rest")
+    h.add_argument("aircraft", nargs="?", default="ag600-class")
+    h.add_argument("--json", action="store_true")
+    h.set_defaults(func=cmd_hydrostatics)
+
+    s = sub.add_parser("planing", help="steady planing equilibrium of a prismatic hull (Savitsky 1964)")
+    s.add_argument("--speed", type=finite_positive("--speed"), required=True, help="[m/s]")
+    s.add_argument("--mass", type=finite_positive("--mass"), required=True, help="[kg]")
+    s.add_argument("--beam", type=finite_positive("--beam"), required=True, help="chine beam [m]")
+    s.add_argument("--lcg", type=finite_positive("--lcg"), required=True, help="CG forward of the transom [m]")
+    s.add_argument("--vcg", type=finite("--vcg"), required=True, help="CG above the keel [m]")
+    s.add_argument("--deadrise-deg", type=finite("--deadrise-deg"), required=True)
+    s.add_argument("--thrust-angle-deg", type=finite("--thrust-angle-deg"), default=0.0, help="ε, thrust line to keel")
+    s.add_argument("--thrust-offset", type=finite("--thrust-offset"), default=0.0, help="f, CG to thrust line [m]")
+    s.add_argument("--hull-roughness-um", type=finite("--hull-roughness-um"), default=150.0)
+    s.add_argument("--json", action="store_true")
+    s.set_defaults(func=cmd_planing)
+    return p
+
+
+def main(argv=None):
+    """The ``amphijax`` command; returns the exit code (2 for bad input, with one line)."""
+    from ..validation import InputError
+
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    if getattr(args, "deadrise_deg", None) is not None and not 0 <= args.deadrise_deg < 45:
+        parser.error(f"--deadrise-deg must lie in [0, 45), got {args.deadrise_deg}")
+    try:
+        return args.func(args)
+    except InputError as err:
+        if args.debug:
+            raise
+        print(f"error: {err}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,80 @@
+"""``amphijax takeoff``: one takeoff, its indicators against the flight test, figure and CSV."""
+
+import json
+from pathlib import Path
+
+from ._common import setup_jax
+
+#: Resistance terms of the history summed for the 'no liftoff' explanation [N]
+_RESISTANCE = ("friction", "afterbody_friction", "pressure_drag", "spray", "wave", "aero_drag")
+
+
+def status_detail(aircraft, run) -> str:
+    """One line on why a takeoff did not end well ('' when it lifted off)."""
+    import numpy as np
+
+    from ..status import Status
+
+    status = run.status
+    if status is Status.NO_LIFTOFF:
+        h = run.history
+        i = int(np.argmax(h["speed"]))
+        return status.describe(speed_mps=float(h["speed"][i]), resistance_n=float(sum(h[k][i] for k in _RESISTANCE)),
+                               thrust_n=float(h["thrust"][i]), end_time_s=aircraft.run.end_time)
+    return status.describe()
+
+
+def cmd_takeoff(args):
+    """Run the command (see :func:`add_parser`); returns the exit code."""
+    setup_jax()
+    import numpy as np
+
+    from ..aircraft import load_aircraft
+    from ..indicators import INDICATORS, flight_test
+    from ..takeoffs import takeoff
+
+    ac = load_aircraft(args.aircraft)
+    run = takeoff(ac)
+    ind = dict(run.indicators)
+    status = run.status
+    detail = status_detail(ac, run)
+    hist = run.history
+    ref = flight_test()
+    ft, ps = ref["flight_test"], ref["paper_simulation"]
+    if args.out:
+        from ..plotting import takeoff_figure
+
+        out = Path(args.out)
+        out.mkdir(parents=True, exist_ok=True)
+        takeoff_figure(hist, ind, ref, out / "takeoff.png", title=f"{ac.name} water takeoff")
+        cols = [k for k in hist if np.ndim(hist[k]) == 1]
+        np.savetxt(out / "history.csv", np.column_stack([hist[k].astype(float) for k in cols]),
+                   delimiter=",", header=",".join(cols), comments="", fmt="%.8g")
+    code = 0 if status == 0 else 1
+    if args.json:
+        print(json.dumps({**{k: ind[k] for k, _, _ in INDICATORS}, "status": status.label, "status_detail": detail}))
+        return code
+    fitted = set(ac.fitted_indicators)
+    print(f"amphijax takeoff: {ac.name}   status: {status.label}" + (f" ({detail})" if detail else ""))
+    print(f"{'indicator':38s} {'flight test':>11s} {'paper sim':>10s} {'amphijax':>10s} {'error %':>8s}  role")
+    for key, label, unit in INDICATORS:
+        role = "fitted" if key in fitted else "predicted"
+        if ind[key] is None:
+            print(f"{label + ' [' + unit + ']':38s} {ft[key]:11.4g} {ps[key]:10.4g} {'-':>10s} {'-':>8s}  {role}")
+            continue
+        err = 100.0 * (ind[key] - ft[key]) / ft[key]
+        print(f"{label + ' [' + unit + ']':38s} {ft[key]:11.4g} {ps[key]:10.4g} {ind[key]:10.4g} {err:8.2f}  {role}")
+    if ac.calibrated:
+        print(f"calibrated coefficients: {', '.join(ac.calibrated)}")
+    if args.out:
+        print(f"wrote {Path(args.out) / 'takeoff.png'} and {Path(args.out) / 'history.csv'}")
+    return code
+
+
+def add_parser(sub):
+    """Register ``amphijax takeoff`` on an argparse subparsers object."""
+    t = sub.add_parser("takeoff", help="simulate the takeoff and compare with the flight test")
+    t.add_argument("aircraft", nargs="?", default="ag600-class", help="built-in name or .toml path")
+    t.add_argument("--out", help="directory for takeoff.png and history.csv")
+    t.add_argument("--json", action="store_true", help="print one JSON object of indicators")
+    t.set_defaults(func=cmd_takeoff)

@@ -1,0 +1,305 @@
+"""The takeoff solve (the paper's "digital virtual flight"): :func:`simulate`, pure and jittable.
+
+Two diffrax solves. The water run ends at liftoff, the instant the raw (unsmoothed) keel at the
+step leaves the water, i.e. the wetted length-beam ratio reaches 0: a real-valued event refined
+by a root find, so its time and distance are differentiable (implicit function theorem). The
+climb then runs to the screen height of the hull's lowest point. Failures end the solve early and
+set a :class:`amphijax.status.Status`; nothing is raised from traced code. Histories (states,
+forces, load factors, pilot commands) are computed inside the solve at saved times
+(``diffrax.SubSaveAt(fn=...)``): :func:`solve` with ``history_dt > 0``;
+:func:`amphijax.takeoffs.takeoff` is the study-ready entry on top.
+"""
+
+from __future__ import annotations
+
+import diffrax as dfx
+import equinox as eqx
+import jax
+import jax.numpy as jnp
+import numpy as np
+import optimistix as optx
+
+from .constants import G
+from .dynamics import RigidBody, TakeoffArgs, forces
+from .history import record
+from .hull import flotation, hull_points, point_height, raw_step_height
+from .hydro.forces import wave_table
+from .monitors import Monitors, pitch_oscillation
+from .options import Accuracy, Differentiation
+from .pilot import elevator_command, pitch_reference, sample_cue_noise, steady_pilot_state
+from .propulsion import EngineState
+from .state import State, pack, unpack, vector_field
+from .status import Status
+
+PITCH_LIMIT = np.radians(20.0)  # |θ| beyond this on the water is a nose-in or a stall [rad]
+PORPOISING_AMPLITUDE = np.radians(1.0)  # |θ − 2 lag₁θ + lag₂θ| on the water beyond this [rad]
+CLIMB_TIME = 30.0  # the screen must be reached within this time after liftoff [s]
+DT0 = 0.02  # first trial step of the adaptive solves [s]
+
+
+class TakeoffResult(eqx.Module):
+    """Outcome of one takeoff. Times [s], distances [m], speeds [m/s], angles [rad].
+
+    ``status`` is the integer value of a :class:`amphijax.status.Status`; the liftoff and screen
+    quantities exist only for the statuses that reach them (see :mod:`amphijax.status`).
+    """
+
+    status: jax.Array
+    liftoff_time: jax.Array
+    liftoff_distance: jax.Array
+    liftoff_speed: jax.Array
+    liftoff_pitch: jax.Array
+    screen_time: jax.Array
+    screen_distance: jax.Array
+    screen_speed: jax.Array
+    max_speed: jax.Array  # highest speed reached on the water [m/s]
+    liftoff_state: State  # the state at liftoff (or at the end of the water run)
+    num_steps: jax.Array
+
+    @property
+    def status_text(self) -> str:
+        """The status label ("lifted off", ...)."""
+        return Status(int(self.status)).label
+
+
+def lowest_point_height(hull, x_cg, z_cg, altitude, pitch, points=None):
+    """Height above water of the hull's lowest keel point [m] (screen height is measured here)."""
+    p = hull_points(hull) if points is None else points
+    return jnp.min(point_height(p.x, p.keel_z, x_cg, z_cg, altitude, pitch))
+
+
+def _body(y) -> RigidBody:
+    return unpack(y).body
+
+
+def _liftoff(t, y, args, **kwargs):
+    m, b = args.aircraft.mass, _body(y)
+    return raw_step_height(args.aircraft.hull, m.cg_x, m.cg_z, b.altitude, b.pitch, args.points)
+
+
+def _water_failure(t, y, args, **kwargs):
+    m, b = args.aircraft.mass, _body(y)
+    sunk = lowest_point_height(args.aircraft.hull, m.cg_x, m.cg_z, b.altitude, b.pitch, args.points) < -4.0
+    return (jnp.abs(b.pitch) > PITCH_LIMIT) | sunk | ~jnp.all(jnp.isfinite(y))
+
+
+def _porpoising(t, y, args, **kwargs):
+    s = unpack(y)
+    return jnp.abs(pitch_oscillation(s.monitors, s.body.pitch)) > PORPOISING_AMPLITUDE
+
+
+def _screen(t, y, args, **kwargs):
+    ac, b = args.aircraft, _body(y)
+    low = lowest_point_height(ac.hull, ac.mass.cg_x, ac.mass.cg_z, b.altitude, b.pitch, args.points)
+    return low - ac.run.screen_height
+
+
+def _touchdown(t, y, args, **kwargs):
+    m, b = args.aircraft.mass, _body(y)
+    low = lowest_point_height(args.aircraft.hull, m.cg_x, m.cg_z, b.altitude, b.pitch, args.points)
+    return (low < -0.05) | (jnp.abs(b.pitch) > PITCH_LIMIT) | ~jnp.all(jnp.isfinite(y))
+
+
+def _event_tolerance(dtype):
+    return 1e-10 if np.finfo(dtype).eps < 1e-12 else 1e-4
+
+
+def _events(dtype):
+    """The water-run and climb events, their crossing refined by a root find converged to 1e-10
+    in float64 (Levenberg-Marquardt) and to 1e-4 in float32 (Newton).
+
+    Why these choices, all measured on noisy takeoffs: in float64 Newton (optimistix) failed to
+    converge on 2 of 48 takeoffs of a tight pilot (K_θ × 1.8, dvarv 0.025), where the step keel
+    skims the surface and its height touches zero almost tangentially within a step; the damped
+    steps of Levenberg-Marquardt converge on all of them and give the same roots elsewhere (the
+    reference liftoff distance moves by 2e-14). In float32 a tolerance of 1e-10 cannot be met:
+    the event heights carry 1e-6-1e-5 m of round-off (Newton at 1e-5: 8 of 128 reference
+    takeoffs failed; at 1e-4 none; Levenberg-Marquardt at 1e-4: 1 of 8); 1e-4 m is 1e-3 s at the
+    slowest liftoff climb rate (0.1 m/s). A refined crossing is checked afterwards
+    (:func:`solve`): a residual above 100× the tolerance is reported as 'step limit reached',
+    never as a liftoff.
+    """
+    tol = _event_tolerance(dtype)
+    if tol < 1e-9:
+        root = optx.LevenbergMarquardt(rtol=tol, atol=tol)
+    else:
+        root = optx.Newton(rtol=tol, atol=tol)
+    water = dfx.Event((_liftoff, _water_failure, _porpoising), root_finder=root, direction=(True, None, None))
+    air = dfx.Event((_screen, _touchdown), root_finder=root, direction=(True, None))
+    return water, air
+
+
+def _step_limit(result):
+    """The solver's step limit, or the event root finder's (its step limit or divergence)."""
+    r = dfx.RESULTS
+    return ((result == r.max_steps_reached) | (result == r.nonlinear_max_steps_reached)
+            | (result == r.nonlinear_divergence))
+
+
+def initial_state(aircraft, table, noise) -> tuple[State, TakeoffArgs]:
+    """The state at the paper's start, and the solve's arguments.
+
+    The given speed and pitch, no pitch rate; the heave in vertical equilibrium (buoyancy,
+    planing lift and aerodynamic lift carry the weight; from the hull's flotation draft); the
+    elevator at the pilot's command with the cues equal to the true attitude; the engines at
+    ground idle; the porpoising monitor at rest.
+    """
+    ac = aircraft
+    run, p = ac.run, ac.pilot
+    fl = flotation(ac.hull, ac.mass.mass, ac.mass.cg_x, ac.mass.cg_z)
+    idle = ac.propulsion.idle_throttle
+    elevator = elevator_command(p, pitch_reference(p, run.initial_speed), run.initial_pitch, 0.0, 0.0)
+    z = jnp.zeros_like(run.initial_pitch)
+
+    def at_altitude(h):
+        body = RigidBody(distance=z, altitude=h, forward_speed=run.initial_speed, climb_rate=z,
+                         pitch=run.initial_pitch, pitch_rate=z)
+        return State(body=body, pilot=steady_pilot_state(p, elevator, idle, run.initial_pitch),
+                     engines=EngineState(throttle=idle),
+                     monitors=Monitors(pitch_lag1=run.initial_pitch, pitch_lag2=run.initial_pitch))
+
+    args = TakeoffArgs(aircraft=ac, points=hull_points(ac.hull), table=table, noise=noise,
+                       liftoff_time=jnp.asarray(jnp.inf))
+
+    def vertical(h, _):
+        return forces(0.0, at_altitude(h), args).up / (ac.mass.mass * G) - 1.0
+
+    sol = optx.root_find(vertical, optx.Newton(rtol=1e-12, atol=1e-12), fl.altitude, max_steps=64, throw=False)
+    return at_altitude(sol.value), args
+
+
+def _controller(accuracy: Accuracy, noise, use_noise: bool):
+    if accuracy.fixed_step and use_noise:
+        return dfx.ConstantStepSize()
+    pid = dfx.PIDController(rtol=accuracy.rtol, atol=accuracy.atol, dtmax=accuracy.dtmax)
+    if use_noise:
+        return dfx.ClipStepSizeController(pid, step_ts=noise.knots)
+    return pid
+
+
+def rest_wave_table(aircraft):
+    """The Michell wave table of the aircraft's hull at its rest attitude (None if switched off)."""
+    ac = aircraft
+    if not ac.hydro.wave_resistance:
+        return None
+    fl = flotation(ac.hull, ac.mass.mass, ac.mass.cg_x, ac.mass.cg_z)
+    return wave_table(ac.hull, ac.mass.cg_x, ac.mass.cg_z, fl.altitude, fl.pitch)
+
+
+def _saveat(ts):
+    if ts is None:
+        return dfx.SaveAt(t1=True)
+    return dfx.SaveAt(subs=[dfx.SubSaveAt(t1=True), dfx.SubSaveAt(ts=ts, fn=record)])
+
+
+def _split(sol):
+    """(final times, final states, history times, history records) of a solve."""
+    if isinstance(sol.ts, (list, tuple)):
+        return sol.ts[0], sol.ys[0], sol.ts[1], sol.ys[1]
+    return sol.ts, sol.ys, None, None
+
+
+class History(eqx.Module):
+    """Saved histories of a takeoff: ``time`` [n] (+inf where unused) and the records
+    (:func:`amphijax.history.record`: the state's variables, forces, load factors, commands)."""
+
+    time: jax.Array
+    records: dict
+
+
+def solve(aircraft, *, key=None, table=None, accuracy: Accuracy = Accuracy(),
+          differentiation: Differentiation = Differentiation(),
+          history_dt: float = 0.0) -> tuple[TakeoffResult, History | None]:
+    """One takeoff and, with ``history_dt`` > 0 [s], its histories. See :func:`simulate`."""
+    ac = aircraft
+    end = ac.run.end_time
+    noise = sample_cue_noise(key, ac.pilot, end + CLIMB_TIME)
+    if table is None:
+        table = rest_wave_table(ac)
+    state0, args = initial_state(ac, table, noise)
+    y0 = pack(state0)
+    water_event, air_event = _events(y0.dtype)
+    term = dfx.ODETerm(vector_field)
+    solver = dfx.Tsit5()
+    ctrl = _controller(accuracy, noise, key is not None)
+    dt0 = 1.0 / ac.pilot.cue_noise_rate if accuracy.fixed_step and key is not None else DT0
+    if differentiation.mode == "forward":
+        adjoint = dfx.ForwardMode()
+    else:
+        adjoint = dfx.RecursiveCheckpointAdjoint(checkpoints=accuracy.max_steps)
+    n_hist = int(round(end / history_dt)) + 1 if history_dt > 0 else 0
+    saveat1 = _saveat(jnp.linspace(0.0, end, n_hist) if n_hist else None)
+    s1 = dfx.diffeqsolve(term, solver, 0.0, end, dt0, y0, args=args, stepsize_controller=ctrl,
+                         event=water_event, saveat=saveat1, adjoint=adjoint, max_steps=accuracy.max_steps,
+                         throw=False)
+    t1s, y1s, h1_t, h1_rec = _split(s1)
+    y_lof = y1s[-1]
+    t_lof = t1s[-1]
+    lifted = dfx.is_event(s1.result) & s1.event_mask[0]
+    failed = dfx.is_event(s1.result) & s1.event_mask[1]
+    porpoising = dfx.is_event(s1.result) & s1.event_mask[2] & ~s1.event_mask[1]
+    # the solver's or the event root finder's step limit: never reported as a plain 'no liftoff';
+    # nor a root find that ended off the crossing
+    tol = 100 * _event_tolerance(y0.dtype)
+    off_crossing = lifted & (jnp.abs(_liftoff(t_lof, y_lof, args)) > tol)
+    step_limit = _step_limit(s1.result) | off_crossing
+    lifted = lifted & ~off_crossing
+    # climb: start at liftoff (or, when there was none, at a harmless dummy time)
+    t0_2 = jnp.where(lifted, t_lof, 0.0)
+    y0_2 = jnp.where(lifted, y_lof, y0)
+    args2 = eqx.tree_at(lambda a: a.liftoff_time, args, t0_2)
+    n2 = int(round(CLIMB_TIME / history_dt)) if history_dt > 0 else 0
+    saveat2 = _saveat(t0_2 + jnp.linspace(0.0, CLIMB_TIME, n2 + 1)[1:] if n2 else None)
+    s2 = dfx.diffeqsolve(term, solver, t0_2, t0_2 + CLIMB_TIME, dt0, y0_2, args=args2, stepsize_controller=ctrl,
+                         event=air_event, saveat=saveat2, adjoint=adjoint, max_steps=accuracy.max_steps,
+                         throw=False)
+    t2s, y2s, h2_t, h2_rec = _split(s2)
+    y_scr = y2s[-1]
+    screened = dfx.is_event(s2.result) & s2.event_mask[0]
+    screen_off = screened & (jnp.abs(_screen(t2s[-1], y_scr, args2)) > tol)
+    step_limit = step_limit | (lifted & (_step_limit(s2.result) | screen_off))
+    finite = jnp.all(jnp.isfinite(y_lof)) & (~lifted | jnp.all(jnp.isfinite(y_scr)))
+    status = jnp.select(
+        [~finite | (failed & ~jnp.all(jnp.isfinite(y_lof))), failed, porpoising, step_limit, ~lifted, ~screened],
+        [Status.NON_FINITE, Status.DIVERGED, Status.PORPOISING, Status.STEP_LIMIT, Status.NO_LIFTOFF,
+         Status.NO_SCREEN],
+        Status.LIFTED_OFF,
+    )
+    lof, scr = unpack(y_lof).body, unpack(y_scr).body
+    history = None
+    if n_hist:
+        history = History(
+            time=jnp.concatenate([h1_t, jnp.where(lifted, h2_t, jnp.inf)]),
+            records=jax.tree.map(lambda a, b: jnp.concatenate([a, jnp.where(lifted, b, jnp.inf)]), h1_rec, h2_rec),
+        )
+        speed_hist = jnp.where(jnp.isfinite(h1_t), jnp.hypot(h1_rec["forward_speed"], h1_rec["climb_rate"]), 0.0)
+        max_speed = jnp.maximum(jnp.max(speed_hist), jnp.hypot(lof.forward_speed, lof.climb_rate))
+    else:
+        max_speed = jnp.hypot(lof.forward_speed, lof.climb_rate)
+    result = TakeoffResult(
+        status=status, liftoff_time=t_lof, liftoff_distance=lof.distance,
+        liftoff_speed=jnp.hypot(lof.forward_speed, lof.climb_rate), liftoff_pitch=lof.pitch,
+        screen_time=t2s[-1], screen_distance=scr.distance, screen_speed=jnp.hypot(scr.forward_speed, scr.climb_rate),
+        max_speed=max_speed, liftoff_state=unpack(y_lof),
+        num_steps=s1.stats["num_steps"] + s2.stats["num_steps"],
+    )
+    return result, history
+
+
+def simulate(aircraft, *, key=None, table=None, accuracy: Accuracy = Accuracy(),
+             differentiation: Differentiation = Differentiation()) -> TakeoffResult:
+    """Run one takeoff of ``aircraft`` (an :class:`amphijax.Aircraft`), pure and jittable.
+
+    Args:
+        aircraft: the aircraft; differentiable with respect to every float leaf.
+        key: a JAX PRNG key for the pilot's visual-cue noise (variance ``pilot.dvarv``); None
+            is glassy water with no noise.
+        table: a precomputed Michell wave table (built from the hull at rest when None).
+        accuracy: tolerances or constant steps (:class:`amphijax.options.Accuracy`).
+        differentiation: reverse or forward mode (:class:`amphijax.options.Differentiation`).
+
+    Returns:
+        A :class:`TakeoffResult` (no histories: see :func:`amphijax.takeoffs.takeoff`).
+    """
+    return solve(aircraft, key=key, table=table, accuracy=accuracy, differentiation=differentiation)[0]
+
