@@ -6,7 +6,7 @@ STAMP := $(VENV)/.installed
 export JAX_COMPILATION_CACHE_DIR ?= $(CURDIR)/.jax_cache
 export MPLBACKEND := Agg
 
-.PHONY: takeoff test bench hydrostatics clean
+.PHONY: takeoff test check lint bench hydrostatics clean
 
 $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
@@ -22,9 +22,16 @@ takeoff: $(STAMP)
 hydrostatics: $(STAMP)
 	$(BIN)/amphijax hydrostatics ag600-class
 
-# notebooks run top to bottom in smoke mode (nbmake); a failing cell fails the suite
-test: $(STAMP)
-	AMPHIJAX_SMOKE=1 $(BIN)/python -m pytest -n 2 --nbmake --nbmake-timeout=600 tests notebooks
+lint: $(STAMP)
+	$(BIN)/ruff check amphijax tests optimise benchmarks notebooks/src
+
+# the whole suite: lint, every test, the notebooks top to bottom in smoke mode (nbmake)
+test: lint
+	AMPHIJAX_SMOKE=1 $(BIN)/python -m pytest -n 2 --dist loadgroup --nbmake --nbmake-timeout=600 tests notebooks
+
+# the edit loop: lint and the tests not marked slow (about 2 minutes on 2 cores)
+check: lint
+	AMPHIJAX_SMOKE=1 $(BIN)/python -m pytest -n 2 -m "not slow" -q tests
 
 bench: $(STAMP)
 	$(BIN)/python benchmarks/run_all.py

@@ -36,3 +36,9 @@ from .takeoffs import takeoff as takeoff  # noqa: E402
 from .validation import InputError as InputError  # noqa: E402
 
 __version__ = "0.1.0"
+
+__all__ = [
+    "Accuracy", "Aircraft", "DesignView", "Differentiation", "Hull", "InputError", "Output", "PlaningCase", "State",
+    "Status", "Takeoff", "TakeoffResult", "flotation", "hydrostatics", "load_aircraft", "save_aircraft", "simulate",
+    "solve_planing", "takeoff",
+]

@@ -8,12 +8,11 @@ in h/b after McCormick (1979).
 import equinox as eqx
 import jax.numpy as jnp
 import numpy as np
-from jaxtyping import Array, Float
 
+from .array_types import Scalar
 from .parameters import param
 from .smooth import soft_min
 
-Scalar = Float[Array, ""]
 
 
 class Aerodynamics(eqx.Module):
@@ -44,6 +43,7 @@ class Aerodynamics(eqx.Module):
 
     @property
     def aspect_ratio(self):
+        """A = b²/S [-]."""
         return self.span**2 / self.wing_area
 
 
@@ -61,6 +61,8 @@ def helmbold_lift_slope(aspect_ratio):
 
 
 class AeroForces(eqx.Module):
+    """Lift, drag and pitching moment of the aircraft at one instant, and C_L."""
+
     lift: Scalar  # [N], normal to the airspeed
     drag: Scalar  # [N], along the airspeed, positive aft
     moment: Scalar  # [N m], nose-up

@@ -18,8 +18,8 @@ import jax.numpy as jnp
 import numpy as np
 import tomli_w
 import tomlkit
-from jaxtyping import Array, Float
 
+from .array_types import Scalar
 from .aero import Aerodynamics
 from .hull import Hull
 from .hydro.forces import HydroCoefficients
@@ -28,7 +28,6 @@ from .pilot import Pilot
 from .propulsion import Propulsion
 from .validation import Field, InputError, check_document
 
-Scalar = Float[Array, ""]
 
 _MASS_HINT = "a mass is in kilograms: 53.5 is probably tonnes, write 53500.0"
 CALIBRATION_KEYS = ("calibrated", "fitted_indicators", "method")
@@ -121,6 +120,7 @@ def _resolve(path_or_name) -> tuple[str, str]:
 
 
 def read_aircraft_document(path_or_name) -> tuple[str, dict]:
+    """(source name, parsed TOML document) of an aircraft file or built-in name, unchecked."""
     source, text = _resolve(path_or_name)
     try:
         doc = tomllib.loads(text)
@@ -193,9 +193,11 @@ def _check_calibration(source, table) -> dict:
         raise InputError(source, "[calibration]", table, "expected a table", "write [calibration] and keys below it")
     for key, val in table.items():
         if key not in CALIBRATION_KEYS:
-            raise InputError(source, f"[calibration] {key}", val, "unknown key", f"valid keys: {list(CALIBRATION_KEYS)}")
+            raise InputError(source, f"[calibration] {key}", val, "unknown key",
+                             f"valid keys: {list(CALIBRATION_KEYS)}")
         if key == "method" and not isinstance(val, str):
-            raise InputError(source, "[calibration] method", val, "expected a string", 'write it in quotes, e.g. "adam"')
+            raise InputError(source, "[calibration] method", val, "expected a string",
+                             'write it in quotes, e.g. "adam"')
         if key != "method" and not (isinstance(val, list) and all(isinstance(c, str) for c in val)):
             raise InputError(source, f"[calibration] {key}", val, "expected a list of names",
                              'write ["propulsion.thrust_scale", ...]')
@@ -289,8 +291,7 @@ def save_aircraft(ac: Aircraft, path, *, like=None) -> None:
 def _same(old, value) -> bool:
     old = old.unwrap() if hasattr(old, "unwrap") else old
     if isinstance(value, list):
-        return isinstance(old, list) and len(old) == len(value) and all(
-            float(a) == float(b) for a, b in zip(old, value))
+        return isinstance(old, list) and len(old) == len(value) and all(_same(a, b) for a, b in zip(old, value))
     if isinstance(value, float) and isinstance(old, (int, float)) and not isinstance(old, bool):
         return float(old) == value
     return type(old) is type(value) and old == value

@@ -2,7 +2,7 @@
 
 Translational states are written in the earth frame (distance x_e, altitude h of the CG, their
 rates) and attitude by pitch θ and rate q. This is Eq. (19) for φ = ψ = p = r = v = 0, only
-rotated: the water forces are earth-fixed (MODEL.md part 1), so the earth frame keeps them
+rotated: the water forces are earth-fixed (docs/equations.md part 1), so the earth frame keeps them
 simple and avoids the body-axis coupling terms. The rigid body is one named part of the state
 (:class:`amphijax.state.State`); the pilot's, the engines' and the monitors' parts live in their
 own modules.
@@ -10,8 +10,8 @@ own modules.
 
 import equinox as eqx
 import jax.numpy as jnp
-from jaxtyping import Array, Float
 
+from .array_types import Batched
 from .aero import aero_forces
 from .constants import G, RHO_AIR, RHO_WATER
 from .hull import point_height
@@ -20,17 +20,16 @@ from .pilot import CueNoise, cue_input, elevator_command, pitch_reference, throt
 from .propulsion import engine_thrust
 from .smooth import smoothstep
 
-Scalar = Float[Array, ""]
 
 class RigidBody(eqx.Module):
     """The aircraft as a rigid body in the vertical plane: CG in the earth frame, pitch."""
 
-    distance: Scalar  # x_e of the CG [m]
-    altitude: Scalar  # h, CG height above calm water [m]
-    forward_speed: Scalar  # dx_e/dt [m/s]
-    climb_rate: Scalar  # dh/dt [m/s]
-    pitch: Scalar  # θ, nose-up [rad]
-    pitch_rate: Scalar  # q [rad/s]
+    distance: Batched  # x_e of the CG [m]
+    altitude: Batched  # h, CG height above calm water [m]
+    forward_speed: Batched  # dx_e/dt [m/s]
+    climb_rate: Batched  # dh/dt [m/s]
+    pitch: Batched  # θ, nose-up [rad]
+    pitch_rate: Batched  # q [rad/s]
 
     @property
     def speed(self):
@@ -71,6 +70,9 @@ class Forces(eqx.Module):
 
 
 class TakeoffArgs(eqx.Module):
+    """What the vector field reads besides the state: the aircraft, its hull points, the wave
+    table, the cue noise and the liftoff time (+inf on the water)."""
+
     aircraft: object
     points: object  # HullPoints of the aircraft's hull, computed once per takeoff
     table: WaveTable | None
@@ -111,12 +113,12 @@ def forces(t, state, args: TakeoffArgs) -> Forces:
                   pitch_ref=ref, airspeed=speed, flight_path=gamma, pitch=b.pitch, thrust_line=phi)
 
 
-def load_factors(f: Forces, weight):
+def load_factors(f, weight):
     """Longitudinal and normal load factors (n_x, n_y) [-], as the flight test measures them:
     the non-gravity force (water included) along the body x axis and along the body normal
     (up), over W, at the CG — the readings of body-fixed accelerometers.
 
-    MODEL.md part 1 names the flight-path axes (the paper says "tangential"); amphijax reads the
+    docs/equations.md part 1 names the flight-path axes (the paper says "tangential"); amphijax reads the
     test's numbers as body-axis accelerometer data, because thrust minus drag cannot be measured
     in flight, a flight-path n_x on the water is dV/dt / g (integral ΔV/g = 4.25 s, against
     about 7.8 s for the paper's stated history), and the test's n_x peaks with the pitch, as
@@ -126,20 +128,20 @@ def load_factors(f: Forces, weight):
     return _along_and_normal(f, f.pitch, weight)
 
 
-def flight_path_load_factors(f: Forces, weight):
-    """Non-gravity force along V and normal to V (up), water included, over W [-] (MODEL.md
+def flight_path_load_factors(f, weight):
+    """Non-gravity force along V and normal to V (up), water included, over W [-] (docs/equations.md
     part 1's definition; on the water n_x is then dV/dt / g)."""
     return _along_and_normal(f, f.flight_path, weight)
 
 
-def _along_and_normal(f: Forces, angle, weight):
+def _along_and_normal(f, angle, weight):
     """Non-gravity force along, and normal (up) to, a direction ``angle`` [rad] above the
     horizon, over ``weight`` [-]."""
     c, s = jnp.cos(angle), jnp.sin(angle)
     return (f.forward * c + f.up * s) / weight, (-f.forward * s + f.up * c) / weight
 
 
-def excess_thrust_load_factor(f: Forces, weight):
+def excess_thrust_load_factor(f, weight):
     """(Thrust along V − aerodynamic drag)/W [-]: the runway performance texts' tangential load
     factor, the water's reaction left out (amphijax's n_x before body axes, kept for comparison)."""
     return (f.thrust * jnp.cos(f.thrust_line - f.flight_path) - f.drag) / weight

@@ -11,7 +11,7 @@ import numpy as np
 
 from .constants import G
 from .dynamics import excess_thrust_load_factor, flight_path_load_factors, forces, load_factors
-from .state import NAMES, unpack
+from .state import unpack, variables
 
 
 def record(t, y, args) -> dict:
@@ -22,7 +22,7 @@ def record(t, y, args) -> dict:
     nx, ny = load_factors(f, weight)
     nx_path, ny_path = flight_path_load_factors(f, weight)
     w = f.water
-    out = {name: y[..., i] for i, name in enumerate(NAMES)}
+    out = variables(s)
     out.update(nx=nx, ny=ny, nx_flight_path=nx_path, ny_flight_path=ny_path,
                nx_excess_thrust=excess_thrust_load_factor(f, weight), thrust=f.thrust,
                aero_lift=f.lift, aero_drag=f.drag, buoyancy=w.buoyancy, planing_lift=w.planing_lift,
@@ -32,6 +32,11 @@ def record(t, y, args) -> dict:
                pitch_reference=f.pitch_ref, speed=f.airspeed, elevator_command=f.elevator_cmd,
                throttle_command=f.throttle_cmd)
     return out
+
+
+def record_state(t, y, args) -> dict:
+    """The state's variables alone at time ``t`` [s] (name -> value)."""
+    return variables(unpack(y))
 
 
 def finite_histories(time, records, liftoff_time) -> dict[str, np.ndarray]:

@@ -16,7 +16,7 @@ discontinuity is never smeared by the quadrature; station offsets are interpolat
 cubics, so every quantity is smooth in the step position and the offsets. Section drafts are
 smoothed over ``draft_smoothing`` (default 2 mm) by ``draft_kernel``: "ramp" (default), the C³
 polynomial :func:`amphijax.smooth.soft_ramp`, dry to round-off 2 mm clear of the water (for
-chine heights above 2 mm); or "softplus", the C∞ form MODEL.md part 1 names. Both keep the
+chine heights above 2 mm); or "softplus", the C∞ form docs/equations.md part 1 names. Both keep the
 immersed volume monotone; their reference liftoff distances differ by 1.2e-6 m, and the ramp
 makes a takeoff 1.65-1.8× faster (no exp/log per section).
 """
@@ -24,14 +24,13 @@ makes a takeoff 1.65-1.8× faster (no exp/log per section).
 import equinox as eqx
 import jax.numpy as jnp
 import numpy as np
-from jaxtyping import Array, Float
 
+from .array_types import Array, Float, Scalar
 from .constants import G, RHO_WATER
 from .parameters import param
 from .smooth import hermite_interp, soft_ramp, soft_relu
 from .validation import Field
 
-Scalar = Float[Array, ""]
 
 _TAN_FLOOR = float(np.tan(np.radians(0.5)))  # flat-bottom guard for 1/tan(deadrise)
 
@@ -91,6 +90,7 @@ class Hull(eqx.Module):
 
     @property
     def length(self) -> Scalar:
+        """Hull length, first to last station [m]."""
         return self.station_x[-1] - self.station_x[0]
 
 
@@ -151,7 +151,7 @@ def point_horizontal(x, z, x_cg, z_cg, pitch):
 def section_area_and_moment(depth, half_beam, tan_deadrise, width, kernel="ramp"):
     """Immersed area [m²] and its first moment about the keel [m³] of a V-section.
 
-    Exact for a V-bottom with vertical topsides at in-section keel depth ``depth`` [m] (MODEL.md
+    Exact for a V-bottom with vertical topsides at in-section keel depth ``depth`` [m] (docs/equations.md
     Eq. 2 detail): area d²/tanβ below the chine, plus 2·b/2·(d − c) above it, with c the chine
     height over the keel. Written through the unfilled V-depth e = max(c − d, 0) so that both
     branches are one smooth expression, bounded as β → 0. Both max(·, 0) are smoothed over
@@ -246,7 +246,7 @@ def afterbody_surface(hull: Hull, x_cg, z_cg, altitude, pitch, points: HullPoint
 
 
 class WettedLengths(eqx.Module):
-    """Planing wetted geometry from the instantaneous attitude (MODEL.md Eq. 6 (i))."""
+    """Planing wetted geometry from the instantaneous attitude (docs/equations.md Eq. 6 (i))."""
 
     step_draft: Scalar  # smoothed vertical draft of the forebody keel at the step [m]
     trim: Scalar  # forebody keel trim τ [rad], smoothly kept above 0.5°
@@ -290,6 +290,8 @@ def planing_lengths(step_draft, trim, beam, deadrise) -> WettedLengths:
 
 
 class Flotation(eqx.Module):
+    """The hull floating at rest: attitude, draft and the residuals of the equilibrium."""
+
     altitude: Scalar  # CG height above calm water at rest [m]
     pitch: Scalar  # trim at rest [rad]
     draft_at_step: Scalar  # keel depth at the step [m]
@@ -309,14 +311,14 @@ def flotation(hull: Hull, mass, x_cg, z_cg, *, rho=RHO_WATER, g=G) -> Flotation:
     weight = mass * g
     length = hull.length
 
-    def residual(y, _):
-        hs = hydrostatics(hull, x_cg, z_cg, y[0], y[1], rho=rho, g=g)
+    def residual(attitude, _):  # (altitude, pitch)
+        hs = hydrostatics(hull, x_cg, z_cg, attitude[0], attitude[1], rho=rho, g=g)
         return jnp.stack([hs.buoyancy / weight - 1.0, hs.buoyancy_moment / (weight * length)])
 
     # start with the keel 1 m under water at zero pitch
     keel_cg = hermite_interp(x_cg, hull.station_x, hull.keel_z)
-    y0 = jnp.stack([z_cg - keel_cg - 1.0, jnp.zeros_like(z_cg)])
-    sol = optx.root_find(residual, optx.Newton(rtol=1e-12, atol=1e-12), y0, max_steps=64, throw=False)
+    start = jnp.stack([z_cg - keel_cg - 1.0, jnp.zeros_like(z_cg)])
+    sol = optx.root_find(residual, optx.Newton(rtol=1e-12, atol=1e-12), start, max_steps=64, throw=False)
     r = residual(sol.value, None)
     h, th = sol.value[0], sol.value[1]
     return Flotation(

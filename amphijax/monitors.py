@@ -1,13 +1,12 @@
 """The porpoising monitor: two pitch lags whose combination shows only an oscillation.
 
 Part of the state (two first-order lags of the pitch, time constant :data:`PORPOISING_LAG`), so
-that porpoising is an event of the solve (:mod:`amphijax.simulate`).
+that porpoising is an event of the solve (:mod:`amphijax.solve`).
 """
 
 import equinox as eqx
-from jaxtyping import Array, Float
 
-Scalar = Float[Array, ""]
+from .array_types import Batched
 
 PORPOISING_LAG = 0.5  # time constant of the two pitch lags of the porpoising detector [s]
 
@@ -15,8 +14,8 @@ PORPOISING_LAG = 0.5  # time constant of the two pitch lags of the porpoising de
 class Monitors(eqx.Module):
     """Two lags of the pitch [rad]."""
 
-    pitch_lag1: Scalar
-    pitch_lag2: Scalar
+    pitch_lag1: Batched
+    pitch_lag2: Batched
 
 
 def monitor_rates(m: Monitors, pitch) -> Monitors:

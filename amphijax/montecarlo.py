@@ -32,7 +32,7 @@ from .design import DesignView, moves_hull_at_rest
 from .options import Accuracy
 from .sensitivity import DEFAULT_DESIGN
 from .solve import rest_wave_table, simulate
-from .status import LABELS
+from .status import LABELS, Status
 from .sweep import DEFAULT_CHUNK, DEFAULT_LANES, SWEEP_ACCURACY, map_blocks, sample_keys, sweep
 
 #: WMO code 3700: (description, lowest and highest wave height [m], dvarv [-]).
@@ -79,7 +79,8 @@ GRADIENT_SAMPLES = 32  # default number of samples for the gradient (about 1 s e
 
 def with_dvarv(aircraft, dvarv):
     """``aircraft`` with the pilot's cue-noise variance set to ``dvarv`` [-]."""
-    return eqx.tree_at(lambda a: a.pilot.dvarv, aircraft, jnp.asarray(dvarv, dtype=jnp.result_type(aircraft.pilot.dvarv)))
+    value = jnp.asarray(dvarv, dtype=jnp.result_type(aircraft.pilot.dvarv))
+    return eqx.tree_at(lambda a: a.pilot.dvarv, aircraft, value)
 
 
 def statistics(result, indicators=INDICATORS) -> dict:
@@ -108,6 +109,7 @@ class GradientElement(eqx.Module):
     table_per_element: bool = eqx.field(static=True)
 
     def __call__(self, ac, table, key_data, v):
+        """{distance [m], status, gradient [m per file unit]} of one sample."""
         key = jax.random.wrap_key_data(key_data, impl=self.impl)
 
         def distance(u):
@@ -144,6 +146,8 @@ def distance_gradients(aircraft, keys, design, *, accuracy=GRADIENT_ACCURACY, la
 
 @dataclass
 class MonteCarloResult:
+    """A Monte-Carlo study: its JSON-able summary, the sweep and the per-sample gradients."""
+
     summary: dict  # the JSON-able report
     samples: object  # SweepResult of the forward sweep
     gradients: np.ndarray | None = None  # per-sample d(liftoff distance)/d(design) [M, k]
@@ -219,9 +223,9 @@ def histogram_figure(result: MonteCarloResult, path, title=""):
         ax.set_ylabel("samples")
         ax.set_title(f"mean {s['mean']:.4g}, std {s['std']:.3g} (P5/P50/P95 lines)", fontsize=9)
     fr = result.summary["status_fractions"]
-    failed = ", ".join(f"{k} {v:.1%}" for k, v in fr.items() if v > 0 and k != "lifted off") or "none"
+    failed = ", ".join(f"{k} {v:.1%}" for k, v in fr.items() if v > 0 and k != Status.LIFTED_OFF.label) or "none"
     fig.suptitle(f"{title}\nN = {len(res)}, dvarv = {result.summary['dvarv']:g}; lifted off "
-                 f"{fr['lifted off']:.1%}; other statuses: {failed}", fontsize=10)
+                 f"{fr[Status.LIFTED_OFF.label]:.1%}; other statuses: {failed}", fontsize=10)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)

@@ -59,9 +59,12 @@ class Output(eqx.Module):
 
     Attributes:
         history_dt: spacing of the saved histories [s]; 0 saves none.
+        forces: record the loads, load factors and pilot commands with the state (False: the
+            state alone).
     """
 
     history_dt: float = eqx.field(static=True, default=0.1)
+    forces: bool = eqx.field(static=True, default=True)
 
     def __check_init__(self):
         if self.history_dt < 0:

@@ -17,6 +17,7 @@ import math
 
 import equinox as eqx
 import numpy as np
+from jaxtyping import ArrayLike
 
 from .validation import Field
 
@@ -77,7 +78,7 @@ def to_field_value(f: Field, x):
     return np.radians(arr) if f.unit == "deg" else arr * f.scale
 
 
-def shortest_file_value(si: float, f: Field) -> float:
+def shortest_file_value(si: ArrayLike, f: Field) -> float:
     """The shortest decimal file value that converts back to ``si`` exactly (exact round trips)."""
     si = float(si)
     to_si = (lambda c: float(np.radians(c))) if f.unit == "deg" else (lambda c: c * f.scale)

@@ -1,9 +1,9 @@
 """The pilot: attitude over rate loop, throttle schedule, neuromuscular and visual-cue models.
 
-Wang et al. (2020) §4, Fig. 4 as reconstructed in MODEL.md §7 (after Hess & Marchesi 2009):
+Wang et al. (2020) §4, Fig. 4 as reconstructed in docs/equations.md §7 (after Hess & Marchesi 2009):
 δ_ec = G_n(s)·[δ_trim + f K_q (K_θ (θ_r − 𝒱(θ)) − 𝒱(q))], the elevator then lags with τ_e. The
 throttle follows the paper's account (ground idle to peak power by ~25 s, held through liftoff,
-reduced near the screen), plus the speed loop f K_V (V_r(t) − 𝒱(V)) of MODEL.md §7 (K_V = 0 flies
+reduced near the screen), plus the speed loop f K_V (V_r(t) − 𝒱(V)) of docs/equations.md §7 (K_V = 0 flies
 the schedule alone, as the paper's pilot does), through the same neuromuscular model and the
 engine lag (Eq. 24).
 """
@@ -11,12 +11,11 @@ engine lag (Eq. 24).
 import equinox as eqx
 import jax.numpy as jnp
 import jax.random as jr
-from jaxtyping import Array, Float
 
+from .array_types import Array, Batched, Float, Scalar
 from .parameters import param
 from .smooth import hermite_interp, safe_sqrt, sat, smoothstep, soft_ramp
 
-Scalar = Float[Array, ""]
 
 
 class Pilot(eqx.Module):
@@ -61,14 +60,14 @@ class Pilot(eqx.Module):
 class PilotState(eqx.Module):
     """The pilot's and the controls' states: elevator, neuromuscular filters, visual cues."""
 
-    elevator: Scalar  # δ_e, nose-up positive [rad]
-    nm_elevator: Scalar  # neuromuscular output on the elevator [rad]
-    nm_elevator_rate: Scalar  # [rad/s]
-    nm_throttle: Scalar  # neuromuscular output on the throttle [-]
-    nm_throttle_rate: Scalar  # [1/s]
-    pitch_cue: Scalar  # 𝒱(θ), the filtered pitch cue [rad]
-    rate_cue: Scalar  # 𝒱(q), the filtered pitch-rate cue [rad/s]
-    pitch_error_integral: Scalar  # ∫(θ_r − 𝒱(θ)) dt [rad s]
+    elevator: Batched  # δ_e, nose-up positive [rad]
+    nm_elevator: Batched  # neuromuscular output on the elevator [rad]
+    nm_elevator_rate: Batched  # [rad/s]
+    nm_throttle: Batched  # neuromuscular output on the throttle [-]
+    nm_throttle_rate: Batched  # [1/s]
+    pitch_cue: Batched  # 𝒱(θ), the filtered pitch cue [rad]
+    rate_cue: Batched  # 𝒱(q), the filtered pitch-rate cue [rad/s]
+    pitch_error_integral: Batched  # ∫(θ_r − 𝒱(θ)) dt [rad s]
 
 
 def steady_pilot_state(pilot: Pilot, elevator, throttle, pitch, pitch_rate=0.0) -> PilotState:
@@ -116,7 +115,7 @@ THROTTLE_STOP_WIDTH = 0.01  # the lever's smooth stops: exact in [0.01, 1], boun
 def throttle_command(pilot: Pilot, idle, t, speed_cue):
     """Pilot's throttle output before the neuromuscular filter [-].
 
-    δ = schedule(t) + f K_V (V_r(t) − 𝒱(V)) (MODEL.md §7, the speed loop of Fig. 4 added to the
+    δ = schedule(t) + f K_V (V_r(t) − 𝒱(V)) (docs/equations.md §7, the speed loop of Fig. 4 added to the
     paper's throttle schedule), V_r(t) a C¹ table of the planned speed. The lever stops are
     smooth C³ ramps (:func:`soft_ramp`) of width 0.01 placed so that every command inside
     [0.01, 1] passes exactly: with K_V = 0 a schedule whose idle and reduced settings are at
@@ -153,13 +152,15 @@ class CueNoise(eqx.Module):
     """Pre-sampled standard normals for the θ, q and V cues, linearly interpolated in time.
 
     Linear interpolation (not a zero-order hold) keeps the vector field continuous, so the
-    adaptive step controller works (JAX_NOTES C.1); the knots are given to the controller.
+    adaptive step controller works (a zero-order hold forces a step rejection at every knot);
+    the knots are given to the controller.
     """
 
     values: Float[Array, "n 3"]  # N(0, 1) samples: θ, q, V
     rate: float = eqx.field(static=True)  # [Hz]
 
     def __call__(self, t):
+        """The three standard normals (θ, q, V) at time ``t`` [s]."""
         s = t * self.rate
         i = jnp.clip(jnp.floor(s).astype(jnp.int32), 0, self.values.shape[0] - 2)
         w = jnp.clip(s - i, 0.0, 1.0)
@@ -167,6 +168,7 @@ class CueNoise(eqx.Module):
 
     @property
     def knots(self):
+        """The sample times [s] (the step-size controller steps on them)."""
         return jnp.arange(self.values.shape[0]) / self.rate
 
 
@@ -187,7 +189,7 @@ def cue_input(pilot: Pilot, signal, standard_normal):
     """Visual cue before the low-pass filter: x(1 + sat_{±2 dvarv}(n)), n ~ N(0, dvarv).
 
     Multiplicative noise as in Hess & Siwakosit (2001); the paper clips at twice the variance
-    (MODEL.md §7, visual cue model), made smooth with tanh.
+    (docs/equations.md §7, visual cue model), made smooth with tanh.
     """
     n = safe_sqrt(pilot.dvarv) * standard_normal
     limit = 2.0 * pilot.dvarv + 1e-12

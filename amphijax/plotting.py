@@ -17,10 +17,12 @@ def takeoff_figure(hist, ind, reference, path, title="amphijax water takeoff"):
     pts = reference.get("history_points", {})
     t = hist["time"]
     panels = [
-        ("velocity [m/s]", hist["speed"], [(ft["liftoff_time_s"], ft["liftoff_velocity_mps"]), (ft["screen_time_s"], ft["screen_velocity_mps"])]),
+        ("velocity [m/s]", hist["speed"],
+         [(ft["liftoff_time_s"], ft["liftoff_velocity_mps"]), (ft["screen_time_s"], ft["screen_velocity_mps"])]),
         ("CG altitude [m]", hist["altitude"], []),
         ("distance [m]", hist["distance"], [(ft["liftoff_time_s"], ft["liftoff_distance_m"])]),
-        ("pitch [deg]", np.degrees(hist["pitch"]), [(ft["pitch_peak_time_s"], ft["pitch_peak_deg"]), (ft["liftoff_time_s"], ft["pitch_liftoff_deg"])]),
+        ("pitch [deg]", np.degrees(hist["pitch"]),
+         [(ft["pitch_peak_time_s"], ft["pitch_peak_deg"]), (ft["liftoff_time_s"], ft["pitch_liftoff_deg"])]),
         ("pitch rate [deg/s]", np.degrees(hist["pitch_rate"]), []),
         ("load factor n_x, body axis [-]", hist["nx"],
          [tuple(p) for p in pts.get("nx", [])] + [(ft["nx_max_time_s"], ft["nx_max"])], hist.get("nx_flight_path")),
@@ -39,13 +41,17 @@ def takeoff_figure(hist, ind, reference, path, title="amphijax water takeoff"):
             ax.plot(mt, mv, "o", color="C3", label="flight test (paper)")
         if flight_path is not None:
             ax.legend(loc="lower right", fontsize="small")
-        ax.axvline(ind["liftoff_time_s"], color="0.6", ls="--", lw=0.8)
+        if ind.get("liftoff_time_s") is not None:
+            ax.axvline(ind["liftoff_time_s"], color="0.6", ls="--", lw=0.8)
         ax.set_ylabel(label)
         ax.grid(alpha=0.3)
     for ax in axes[-1]:
         ax.set_xlabel("time [s]")
     axes.flat[0].legend(loc="lower right")
-    fig.suptitle(f"{title}: liftoff (dashed) at {ind['liftoff_time_s']:.1f} s, {ind['liftoff_distance_m']:.0f} m")
+    if ind.get("liftoff_time_s") is not None:
+        fig.suptitle(f"{title}: liftoff (dashed) at {ind['liftoff_time_s']:.1f} s, {ind['liftoff_distance_m']:.0f} m")
+    else:
+        fig.suptitle(f"{title}: no liftoff")
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)

@@ -2,11 +2,10 @@
 
 import equinox as eqx
 import jax.numpy as jnp
-from jaxtyping import Array, Float
 
+from .array_types import Batched, Scalar
 from .parameters import param
 
-Scalar = Float[Array, ""]
 
 
 class Propulsion(eqx.Module):
@@ -29,7 +28,7 @@ class Propulsion(eqx.Module):
 class EngineState(eqx.Module):
     """The engines' state: the throttle they have reached, after the lag of Eq. 24."""
 
-    throttle: Scalar  # δ_p [-]
+    throttle: Batched  # δ_p [-]
 
 
 def engine_rates(prop: Propulsion, s: EngineState, lever) -> EngineState:
@@ -41,7 +40,7 @@ def engine_rates(prop: Propulsion, s: EngineState, lever) -> EngineState:
 
 
 def engine_thrust(prop: Propulsion, throttle, airspeed):
-    """Thrust of all engines [N] (paper Eq. 23, MODEL.md part 1 turboprop form).
+    """Thrust of all engines [N] (paper Eq. 23, docs/equations.md part 1 turboprop form).
 
     T = n δ_p η_p P / √(V² + V*²) with V* = η_p P / T_static: the propeller's η_p P / V at speed
     joined smoothly to the static thrust at V = 0. Sea level, no Mach dependence below M 0.2.

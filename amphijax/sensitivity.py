@@ -50,20 +50,32 @@ def design_jacobian(ac, names=DEFAULT_DESIGN, accuracy=CHECK_ACCURACY, mode="for
         raise ValueError(f"mode must be 'forward' or 'reverse', got {mode!r}")
     view = DesignView(names)
     v0 = view.values(ac)
-    differentiation = Differentiation(mode=mode)
+    jac, (values, status) = _jacobian(ac, view, v0, accuracy, Differentiation(mode=mode))
+    return view, np.asarray(v0), np.asarray(values), np.asarray(jac), int(status)
 
+
+@eqx.filter_jit
+def _jacobian(ac, view, v0, accuracy, differentiation):
+    """(Jacobian, (quantities, status)) at ``v0``; compiled once per aircraft structure, view and
+    options (their static fields key equinox's cache)."""
     def f(v):
         q, status = performance(view.apply(ac, v), accuracy, differentiation)
         return q, (q, status)
 
-    jacobian = jax.jacfwd if mode == "forward" else jax.jacrev
-    jac, (values, status) = eqx.filter_jit(jacobian(f, has_aux=True))(v0)
-    return view, np.asarray(v0), np.asarray(values), np.asarray(jac), int(status)
+    jacobian = jax.jacfwd if differentiation.mode == "forward" else jax.jacrev
+    return jacobian(f, has_aux=True)(v0)
+
+
+@eqx.filter_jit
+def _quantities(ac, view, v, accuracy):
+    return performance(view.apply(ac, v), accuracy)[0]
 
 
 def finite_difference_jacobian(ac, view, v0, accuracy=CHECK_ACCURACY, relative_step=1e-5):
     """Central finite differences of the same quantities, one parameter at a time [3, k]."""
-    run = eqx.filter_jit(lambda v: performance(view.apply(ac, v), accuracy)[0])
+    def run(v):
+        return _quantities(ac, view, v, accuracy)
+
     cols = []
     for i, v in enumerate(v0):
         h = relative_step * max(abs(float(v)), 1.0)

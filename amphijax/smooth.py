@@ -87,7 +87,8 @@ def hermite_interp(x, xs, ys):
     """C¹ piecewise-cubic interpolation of a table (Catmull-Rom tangents), flat outside it.
 
     Used for every tabulated law inside the vector field: ``jnp.interp`` is only C⁰, which the
-    adaptive integrator and the gradients both notice (JAX_NOTES D.1).
+    adaptive integrator (kinks cost step rejections) and the gradients (jumps in the slope) both
+    notice.
     """
     xs = jnp.asarray(xs)
     ys = jnp.asarray(ys)

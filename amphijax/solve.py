@@ -6,7 +6,7 @@ by a root find, so its time and distance are differentiable (implicit function t
 climb then runs to the screen height of the hull's lowest point. Failures end the solve early and
 set a :class:`amphijax.status.Status`; nothing is raised from traced code. Histories (states,
 forces, load factors, pilot commands) are computed inside the solve at saved times
-(``diffrax.SubSaveAt(fn=...)``): :func:`solve` with ``history_dt > 0``;
+(``diffrax.SubSaveAt(fn=...)``): :func:`simulate_with_history`;
 :func:`amphijax.takeoffs.takeoff` is the study-ready entry on top.
 """
 
@@ -21,7 +21,7 @@ import optimistix as optx
 
 from .constants import G
 from .dynamics import RigidBody, TakeoffArgs, forces
-from .history import record
+from .history import record, record_state
 from .hull import flotation, hull_points, point_height, raw_step_height
 from .hydro.forces import wave_table
 from .monitors import Monitors, pitch_oscillation
@@ -58,7 +58,7 @@ class TakeoffResult(eqx.Module):
 
     @property
     def status_text(self) -> str:
-        """The status label ("lifted off", ...)."""
+        """The status label (:attr:`amphijax.status.Status.label`)."""
         return Status(int(self.status)).label
 
 
@@ -116,8 +116,8 @@ def _events(dtype):
     the event heights carry 1e-6-1e-5 m of round-off (Newton at 1e-5: 8 of 128 reference
     takeoffs failed; at 1e-4 none; Levenberg-Marquardt at 1e-4: 1 of 8); 1e-4 m is 1e-3 s at the
     slowest liftoff climb rate (0.1 m/s). A refined crossing is checked afterwards
-    (:func:`solve`): a residual above 100× the tolerance is reported as 'step limit reached',
-    never as a liftoff.
+    (:func:`simulate_with_history`): a residual above 100× the tolerance is reported as
+    :attr:`Status.STEP_LIMIT`, never as a liftoff.
     """
     tol = _event_tolerance(dtype)
     if tol < 1e-9:
@@ -186,10 +186,10 @@ def rest_wave_table(aircraft):
     return wave_table(ac.hull, ac.mass.cg_x, ac.mass.cg_z, fl.altitude, fl.pitch)
 
 
-def _saveat(ts):
+def _saveat(ts, forces: bool):
     if ts is None:
         return dfx.SaveAt(t1=True)
-    return dfx.SaveAt(subs=[dfx.SubSaveAt(t1=True), dfx.SubSaveAt(ts=ts, fn=record)])
+    return dfx.SaveAt(subs=[dfx.SubSaveAt(t1=True), dfx.SubSaveAt(ts=ts, fn=record if forces else record_state)])
 
 
 def _split(sol):
@@ -207,10 +207,18 @@ class History(eqx.Module):
     records: dict
 
 
-def solve(aircraft, *, key=None, table=None, accuracy: Accuracy = Accuracy(),
-          differentiation: Differentiation = Differentiation(),
-          history_dt: float = 0.0) -> tuple[TakeoffResult, History | None]:
-    """One takeoff and, with ``history_dt`` > 0 [s], its histories. See :func:`simulate`."""
+def simulate_with_history(aircraft, *, key=None, table=None, accuracy: Accuracy = Accuracy(),
+          differentiation: Differentiation = Differentiation(), history_dt: float = 0.0,
+          history_forces: bool = True) -> tuple[TakeoffResult, History | None]:
+    """One takeoff and, with ``history_dt`` > 0 [s], its histories, differentiable like the result.
+
+    See :func:`simulate` for the other arguments. ``history_forces``: record the loads, load
+    factors and commands with the state (:func:`amphijax.history.record`); False records the
+    state alone (:func:`amphijax.history.record_state`), cheaper inside a gradient.
+
+    Returns:
+        (result, :class:`History` or None).
+    """
     ac = aircraft
     end = ac.run.end_time
     noise = sample_cue_noise(key, ac.pilot, end + CLIMB_TIME)
@@ -228,7 +236,7 @@ def solve(aircraft, *, key=None, table=None, accuracy: Accuracy = Accuracy(),
     else:
         adjoint = dfx.RecursiveCheckpointAdjoint(checkpoints=accuracy.max_steps)
     n_hist = int(round(end / history_dt)) + 1 if history_dt > 0 else 0
-    saveat1 = _saveat(jnp.linspace(0.0, end, n_hist) if n_hist else None)
+    saveat1 = _saveat(jnp.linspace(0.0, end, n_hist) if n_hist else None, history_forces)
     s1 = dfx.diffeqsolve(term, solver, 0.0, end, dt0, y0, args=args, stepsize_controller=ctrl,
                          event=water_event, saveat=saveat1, adjoint=adjoint, max_steps=accuracy.max_steps,
                          throw=False)
@@ -249,7 +257,7 @@ def solve(aircraft, *, key=None, table=None, accuracy: Accuracy = Accuracy(),
     y0_2 = jnp.where(lifted, y_lof, y0)
     args2 = eqx.tree_at(lambda a: a.liftoff_time, args, t0_2)
     n2 = int(round(CLIMB_TIME / history_dt)) if history_dt > 0 else 0
-    saveat2 = _saveat(t0_2 + jnp.linspace(0.0, CLIMB_TIME, n2 + 1)[1:] if n2 else None)
+    saveat2 = _saveat(t0_2 + jnp.linspace(0.0, CLIMB_TIME, n2 + 1)[1:] if n2 else None, history_forces)
     s2 = dfx.diffeqsolve(term, solver, t0_2, t0_2 + CLIMB_TIME, dt0, y0_2, args=args2, stepsize_controller=ctrl,
                          event=air_event, saveat=saveat2, adjoint=adjoint, max_steps=accuracy.max_steps,
                          throw=False)
@@ -286,8 +294,8 @@ def solve(aircraft, *, key=None, table=None, accuracy: Accuracy = Accuracy(),
     return result, history
 
 
-def simulate(aircraft, *, key=None, table=None, accuracy: Accuracy = Accuracy(),
-             differentiation: Differentiation = Differentiation()) -> TakeoffResult:
+def _simulate(aircraft, *, key=None, table=None, accuracy: Accuracy = Accuracy(),
+              differentiation: Differentiation = Differentiation()) -> TakeoffResult:
     """Run one takeoff of ``aircraft`` (an :class:`amphijax.Aircraft`), pure and jittable.
 
     Args:
@@ -300,6 +308,13 @@ def simulate(aircraft, *, key=None, table=None, accuracy: Accuracy = Accuracy(),
 
     Returns:
         A :class:`TakeoffResult` (no histories: see :func:`amphijax.takeoffs.takeoff`).
-    """
-    return solve(aircraft, key=key, table=table, accuracy=accuracy, differentiation=differentiation)[0]
 
+    Jitted (``eqx.filter_jit``): compiled once per aircraft structure and options; inside
+    another jit, vmap or grad it is inlined.
+    """
+    result, _ = simulate_with_history(aircraft, key=key, table=table, accuracy=accuracy,
+                                      differentiation=differentiation)
+    return result
+
+
+simulate = eqx.filter_jit(_simulate)

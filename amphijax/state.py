@@ -57,6 +57,11 @@ def unpack(y) -> State:
     return State(**{part: cls(**values[part]) for part, cls in _PARTS.items()})
 
 
+def variables(state: State) -> dict:
+    """name -> value of every state variable (the history's columns), in layout order."""
+    return {name: getattr(getattr(state, part), name) for part, name in LAYOUT}
+
+
 def state_rates(t, state: State, args: TakeoffArgs) -> State:
     """d/dt of the whole state (paper Eqs. 19, 24, 25 and the cue filters)."""
     ac = args.aircraft

@@ -29,6 +29,7 @@ class Status(enum.IntEnum):
                  "screen height within 30 s", "more thrust or a different climb pitch")
 
     def __new__(cls, value: int, label: str, message: str, advice: str):
+        """A member with its integer value and its words."""
         member = int.__new__(cls, value)
         member._value_ = value
         member.label = label

@@ -35,6 +35,8 @@ class PlaningCase(eqx.Module):
 
 
 class PlaningPoint(eqx.Module):
+    """A steady planing equilibrium: trim, heave, wetted lengths, resistance, thrust."""
+
     trim: jax.Array  # [rad]
     cg_height: jax.Array  # CG above calm water [m]
     mean_ratio: jax.Array  # λ [-]

@@ -129,6 +129,7 @@ class SweepResult:
         return {LABELS[i]: float(counts[i]) / n for i in range(len(LABELS))}
 
     def arrays(self) -> dict[str, np.ndarray]:
+        """name -> array of every per-element result."""
         return {f.name: getattr(self, f.name) for f in fields(self) if f.name != "info"}
 
     def __getitem__(self, index) -> "SweepResult":
@@ -169,6 +170,7 @@ class SweepElement(eqx.Module):
     stacked: bool = eqx.field(static=True, default=False)
 
     def __call__(self, first, second, key_data, values):
+        """The chosen outputs of one takeoff (see the class docstring for the arguments)."""
         ac, table = (second, first) if self.stacked else (first, second)
         if self.view is not None:
             ac = self.view.apply(ac, values)

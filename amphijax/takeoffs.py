@@ -16,7 +16,7 @@ import numpy as np
 from .history import finite_histories
 from .indicators import compute_indicators
 from .options import Accuracy, Differentiation, Output
-from .solve import TakeoffResult, rest_wave_table, solve
+from .solve import TakeoffResult, rest_wave_table, simulate_with_history
 from .status import Status
 
 
@@ -44,8 +44,9 @@ class Takeoff:
 
 def _solve_with_history(aircraft, key, accuracy, differentiation, output):
     table = rest_wave_table(aircraft)
-    return solve(aircraft, key=key, table=table, accuracy=accuracy, differentiation=differentiation,
-                 history_dt=output.history_dt)
+    return simulate_with_history(aircraft, key=key, table=table, accuracy=accuracy,
+                                 differentiation=differentiation, history_dt=output.history_dt,
+                                 history_forces=output.forces)
 
 
 _solve_with_history_jit = eqx.filter_jit(_solve_with_history)

@@ -34,14 +34,14 @@ class Field:
 
     kind: str  # "float", "array", "str", "bool", "int"
     unit: str = ""
-    lo: float | None = None  # inclusive bounds unless open_lo/open_hi
-    hi: float | None = None
+    lo: float | int | None = None  # inclusive bounds unless open_lo/open_hi
+    hi: float | int | None = None
     open_lo: bool = False
     open_hi: bool = False
     required: bool = True
     default: object = None
     doc: str = ""
-    plausible: tuple[float, float] | None = None  # outside: units hint
+    plausible: tuple | None = None  # (low, high): outside, a units hint
     hint: str = ""  # what an implausible value probably means
     choices: tuple = field(default_factory=tuple)
     min_length: int = 0

@@ -8,8 +8,6 @@ amphijax.sensitivity.design_jacobian uses). ``grad_cost_ratio`` is the cheaper o
 reverse 4.0x, forward 4.5x at 8 parameters); both are saved. Writes benchmarks/results/grad_cost.json.
 """
 
-import dataclasses
-
 import sys
 from pathlib import Path
 
@@ -23,7 +21,7 @@ jax.config.update("jax_enable_x64", True)
 import equinox as eqx  # noqa: E402
 import numpy as np  # noqa: E402
 
-from amphijax import SolverOptions, load_aircraft, simulate  # noqa: E402
+from amphijax import Accuracy, Differentiation, load_aircraft, simulate  # noqa: E402
 from amphijax.design import DesignView  # noqa: E402
 from amphijax.sensitivity import DEFAULT_DESIGN  # noqa: E402
 
@@ -33,15 +31,13 @@ def main():
     view = DesignView(DEFAULT_DESIGN)
     v0 = view.values(ac)
     rows = {}
-    for label, opts in (("default", SolverOptions(history_dt=0.0)),
-                        ("tight", SolverOptions(rtol=1e-10, atol=1e-12, history_dt=0.0, max_steps=16384))):
-        def distance(v, o=opts):
-            return simulate(view.apply(ac, v), options=o).liftoff_distance
+    for label, accuracy in (("default", Accuracy()), ("tight", Accuracy(rtol=1e-10, atol=1e-12, max_steps=16384))):
+        def distance(v, a=accuracy, mode="reverse"):
+            return simulate(view.apply(ac, v), accuracy=a, differentiation=Differentiation(mode=mode)).liftoff_distance
 
-        fwd_opts = dataclasses.replace(opts, adjoint="forward")
         fwd = eqx.filter_jit(distance)
         rev = eqx.filter_jit(jax.value_and_grad(distance))
-        jfw = eqx.filter_jit(jax.jacfwd(lambda v: (lambda d: (d, d))(distance(v, fwd_opts)), has_aux=True))
+        jfw = eqx.filter_jit(jax.jacfwd(lambda v: (lambda d: (d, d))(distance(v, mode="forward")), has_aux=True))
         c_f, t_f = timed(fwd, v0)
         c_r, t_r = timed(rev, v0)
         c_j, t_j = timed(jfw, v0)

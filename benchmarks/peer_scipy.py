@@ -1,7 +1,8 @@
 """Peer check: amphijax against the same force model in plain NumPy, integrated by SciPy.
 
 ``NumpyTakeoff`` is a line-by-line NumPy port of amphijax's vector field: amphijax/dynamics.py
-(forces, vector_field, the porpoising lags), hydro/forces.py (water_forces), hull.py
+(forces, the rigid body), state.py (vector_field), monitors.py (the porpoising lags),
+hydro/forces.py (water_forces), hull.py
 (hull_points, hydrostatics, section areas, wetted lengths), hydro/planing.py, friction.py,
 spray.py, damping.py, aero.py, propulsion.py, pilot.py (pitch reference, throttle schedule,
 elevator law, neuromuscular filter, cue filter and multiplicative noise) and smooth.py. Two
@@ -9,12 +10,13 @@ inputs are taken from amphijax as numbers rather than ported: the Michell wave-r
 (28 coefficients computed once per hull at rest, hydro/forces.py wave_table) and, for noisy
 cases, the 1802 × 2 standard normals of the cue noise (drawn by jax.random from the sample's
 key). The initial heave equilibrium is solved here (brentq), the events are SciPy's (liftoff:
-the raw step keel leaves the water; screen: the lowest keel point at the screen height).
+the raw step keel leaves the water; screen: the lowest keel point at the screen height). The
+port integrates its own flat array (:data:`PORT_NAMES`); it meets amphijax's state by name.
 
 SciPy's ``solve_ivp`` (DOP853, rtol = atol = 1e-10) runs each case in this process; with cue
 noise the integration restarts at every noise knot (20 Hz), as amphijax's step controller stops
 there. The port is first checked against amphijax's own vector_field at 200 states (printed).
-amphijax runs the same cases batched (amphijax.sweep, its sweep tolerance rtol 1e-3, float64, on
+amphijax runs the same cases batched (amphijax.sweep, its sweep accuracy rtol 1e-3, float64, on
 AMPHIJAX_BENCH_DEVICES forced CPU devices, default 2); its time per takeoff is taken from batches
 of 1024 in the same process: noise-free (a pitch-gain grid) and noisy (the samples of the
 throughput benchmark). speedup_vs_scipy is the noisy ratio, the noise-free one is reported too.
@@ -49,11 +51,18 @@ import importlib  # noqa: E402
 import amphijax  # noqa: E402
 from amphijax.constants import G, NU_WATER, RHO_AIR, RHO_WATER  # noqa: E402
 from amphijax.hydro.forces import WAVE_FROUDE  # noqa: E402
+from amphijax.monitors import PORPOISING_LAG  # noqa: E402
 from amphijax.pilot import THROTTLE_STOP_WIDTH  # noqa: E402
-from amphijax.sweep import DEFAULT_LANES, SWEEP_OPTIONS, sample_keys, sweep  # noqa: E402
+from amphijax.state import NAMES, pack, vector_field  # noqa: E402
+from amphijax.sweep import DEFAULT_LANES, SWEEP_ACCURACY, sample_keys, sweep  # noqa: E402
 
-_sim = importlib.import_module("amphijax.simulate")
-_dyn = importlib.import_module("amphijax.dynamics")
+_sim = importlib.import_module("amphijax.solve")  # the module (amphijax.simulate is the function)
+
+#: The port's flat state, by amphijax's state names (amphijax.state.NAMES), in the port's order.
+PORT_NAMES = ("distance", "altitude", "forward_speed", "climb_rate", "pitch", "pitch_rate", "elevator", "throttle",
+              "nm_elevator", "nm_elevator_rate", "nm_throttle", "nm_throttle_rate", "pitch_cue", "rate_cue",
+              "pitch_error_integral", "pitch_lag1", "pitch_lag2")
+_BODY = ("distance", "altitude", "forward_speed", "climb_rate", "pitch", "pitch_rate")
 
 # ------------------------------------------------------------------- smooth.py, in NumPy
 
@@ -194,7 +203,7 @@ class NumpyTakeoff:
         self.noisy = noise_values is not None
         self.screen_height = _f(ac.run.screen_height)
         self.liftoff_time = math.inf
-        self.porpoising_lag = float(_dyn.PORPOISING_LAG)
+        self.porpoising_lag = float(PORPOISING_LAG)
 
     # hull.point_height / point_horizontal
     def height(self, x, z, h, th):
@@ -489,24 +498,29 @@ def check_port(ac, table, noise_values, n=200, seed=0):
     near the takeoff's own (from a short amphijax run)."""
     from amphijax.pilot import CueNoise
 
+    if set(PORT_NAMES) != set(NAMES):
+        raise RuntimeError(f"the port's state {PORT_NAMES} no longer names amphijax's {NAMES}")
     noise = CueNoise(values=jnp.asarray(noise_values), rate=ac.pilot.cue_noise_rate)
-    y0, args = _sim.initial_state(ac, table, noise)
+    state0, args = _sim.initial_state(ac, table, noise)
     rng = np.random.default_rng(seed)
     port = NumpyTakeoff(ac, table, noise_values)
-    vf = jax.jit(lambda t, y: _dyn.vector_field(t, y, args))
+    vf = jax.jit(lambda t, y: vector_field(t, y, args))
     worst = 0.0
-    base = np.asarray(y0)
+    base = dict(zip(NAMES, np.asarray(pack(state0))))
+    others = [k for k in PORT_NAMES if k not in _BODY]  # pilot, engines, monitors
     for i in range(n):
-        y = base.copy()
-        y[0] = rng.uniform(0, 900)
-        y[1] = base[1] + rng.uniform(-0.6, 1.2) if i % 4 else rng.uniform(5, 20)
-        y[2] = rng.uniform(5, 60)
-        y[3] = rng.uniform(-1, 3)
-        y[4:6] = rng.uniform(-0.02, 0.15), rng.uniform(-0.05, 0.05)
-        y[6:] = y[6:] + rng.normal(0, 0.02, y[6:].shape)
+        y = dict(base)
+        y["distance"] = rng.uniform(0, 900)
+        y["altitude"] = base["altitude"] + rng.uniform(-0.6, 1.2) if i % 4 else rng.uniform(5, 20)
+        y["forward_speed"] = rng.uniform(5, 60)
+        y["climb_rate"] = rng.uniform(-1, 3)
+        y["pitch"], y["pitch_rate"] = rng.uniform(-0.02, 0.15), rng.uniform(-0.05, 0.05)
+        for k, dy in zip(others, rng.normal(0, 0.02, len(others))):
+            y[k] = base[k] + dy
         t = rng.uniform(0, 60)
-        a = np.asarray(vf(t, jnp.asarray(y)))
-        b = port.rhs(t, y)
+        rates = dict(zip(NAMES, np.asarray(vf(t, jnp.asarray([y[k] for k in NAMES])))))
+        a = np.array([rates[k] for k in PORT_NAMES])
+        b = port.rhs(t, np.array([y[k] for k in PORT_NAMES]))
         scale = np.maximum(np.abs(a), 1e-6 * np.max(np.abs(a)) + 1e-12)
         worst = max(worst, float(np.max(np.abs(a - b) / scale)))
     return worst
@@ -515,8 +529,8 @@ def check_port(ac, table, noise_values, n=200, seed=0):
 def cases():
     """(label, design values or None, sample index or None): noise-free design variants and
     noisy samples of seed 0 at dvarv 0.05."""
-    return [("reference", {}, None), ("cg_x +0.15 m", {"cg_x_m": 0.15}, None),
-            ("pitch_gain x0.8", {"pitch_gain": -0.2}, None), ("step -0.2 m", {"step_position_m": -0.2}, None),
+    return [("reference", {}, None), ("cg_x +0.15 m", {"mass.cg_x_m": 0.15}, None),
+            ("pitch_gain x0.8", {"pilot.pitch_gain": -0.2}, None), ("step -0.2 m", {"hull.step_x_m": -0.2}, None),
             ("noisy sample 0", {}, 0), ("noisy sample 1", {}, 1), ("noisy sample 2", {}, 2)]
 
 
@@ -530,7 +544,7 @@ def main(quick=False):
     from amphijax.pilot import sample_cue_noise
 
     base = amphijax.load_aircraft("ag600-class")
-    names = ("cg_x_m", "pitch_gain", "step_position_m")
+    names = ("mass.cg_x_m", "pilot.pitch_gain", "hull.step_x_m")
     view = DesignView(names)
     v0 = np.asarray(view.values(base))
     noisy_ac = with_dvarv(base, NOISE_DVARV)
@@ -544,24 +558,24 @@ def main(quick=False):
         v = v0.copy()
         for k, dv in delta.items():
             j = names.index(k)
-            v[j] = v[j] * (1 + dv) if k == "pitch_gain" else v[j] + dv
+            v[j] = v[j] * (1 + dv) if k == "pilot.pitch_gain" else v[j] + dv
         vals.append(v)
     vals = np.asarray(vals)
-    r_design = sweep(base, design=view, values=vals, options=SWEEP_OPTIONS)
+    r_design = sweep(base, design=view, values=vals, accuracy=SWEEP_ACCURACY)
     # amphijax's batched time per takeoff, noise-free (a pitch-gain grid, the wave table shared,
     # as the SciPy runs get it) and noisy (the first samples of seed 0, the throughput setting)
     n_timing = 256 if quick else BATCH_FOR_TIMING
     grid = v0[None, 1:2] * np.linspace(0.8, 1.2, n_timing)[:, None]
     warm = DEFAULT_LANES * len(jax.devices())  # one block per device: every device compiles
-    sweep(base, design=["pitch_gain"], values=grid[:warm], options=SWEEP_OPTIONS)
+    sweep(base, design=["pilot.pitch_gain"], values=grid[:warm], accuracy=SWEEP_ACCURACY)
     t0 = time.perf_counter()
-    sweep(base, design=["pitch_gain"], values=grid, options=SWEEP_OPTIONS)
+    sweep(base, design=["pilot.pitch_gain"], values=grid, accuracy=SWEEP_ACCURACY)
     amphijax_clean = (time.perf_counter() - t0) / n_timing
-    sweep(noisy_ac, keys=keys[:warm], options=SWEEP_OPTIONS)
+    sweep(noisy_ac, keys=keys[:warm], accuracy=SWEEP_ACCURACY)
     t0 = time.perf_counter()
-    r_noisy = sweep(noisy_ac, keys=keys[:n_timing], options=SWEEP_OPTIONS)
+    r_noisy = sweep(noisy_ac, keys=keys[:n_timing], accuracy=SWEEP_ACCURACY)
     amphijax_noisy = (time.perf_counter() - t0) / n_timing
-    print(f"amphijax batched ({r_noisy.info['devices']} device(s), rtol {SWEEP_OPTIONS.rtol:g}, float64): "
+    print(f"amphijax batched ({r_noisy.info['devices']} device(s), rtol {SWEEP_ACCURACY.rtol:g}, float64): "
           f"{1e3 * amphijax_clean:.2f} ms per noise-free takeoff, {1e3 * amphijax_noisy:.2f} ms per noisy takeoff "
           f"(batches of {n_timing})")
     table0 = _sim.rest_wave_table(base)
@@ -607,7 +621,7 @@ def main(quick=False):
         "liftoff_distance_rel_diff_vs_scipy": worst,
         "scipy_seconds_per_takeoff": {"noise_free": scipy_clean, "noisy": scipy_noisy},
         "amphijax_seconds_per_takeoff": {"noise_free": amphijax_clean, "noisy": amphijax_noisy},
-        "amphijax_batch": n_timing, "amphijax_rtol": SWEEP_OPTIONS.rtol, "amphijax_dtype": "float64",
+        "amphijax_batch": n_timing, "amphijax_rtol": SWEEP_ACCURACY.rtol, "amphijax_dtype": "float64",
         "amphijax_devices": r_noisy.info["devices"], "scipy_method": "DOP853", "scipy_rtol": 1e-10,
         "scipy_atol": 1e-10, "port_check_max_rel_diff": port_err, "cases": rows, "noise_dvarv": NOISE_DVARV,
         "quick": quick,

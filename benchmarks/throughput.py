@@ -2,7 +2,7 @@
 
 Every takeoff runs from the start of the water run to the screen height with visual-cue noise
 (dvarv 0.05, sea state 4; sample i uses fold_in(key(0), i)), histories off, through
-amphijax.sweep with its default solver options (SWEEP_OPTIONS: constant Tsit5 steps at the 20 Hz
+amphijax.sweep with its default accuracy (SWEEP_ACCURACY: constant Tsit5 steps at the 20 Hz
 cue-noise knots). Batch sizes 1, 64, 1024 and 10000;
 the compile time is measured apart (first call minus a warm call of the same shape), every
 timing below is warm. Each dtype runs in its own processes (float32 needs jax_enable_x64 off).
@@ -53,7 +53,7 @@ def worker(dtype, batches, processes=1, process_id=0, coordinator=None):
 
     import amphijax
     from amphijax.montecarlo import with_dvarv
-    from amphijax.sweep import DEFAULT_LANES, SWEEP_OPTIONS, sample_keys, sweep
+    from amphijax.sweep import DEFAULT_LANES, SWEEP_ACCURACY, sample_keys, sweep
 
     ac = with_dvarv(amphijax.load_aircraft("ag600-class"), DVARV)
     nmax = max(batches)
@@ -88,8 +88,8 @@ def worker(dtype, batches, processes=1, process_id=0, coordinator=None):
         if jax.process_index() == 0:
             print(f"  [{dtype}] batch {b:6d}: {best:8.2f} s, {b / best:8.1f} takeoffs/s, lifted off {ok.mean():.1%}",
                   file=sys.stderr, flush=True)
-    return {"dtype": dtype, "devices": ndev, "processes": jax.process_count(), "rtol": SWEEP_OPTIONS.rtol,
-            "atol": SWEEP_OPTIONS.atol, "fixed_step": SWEEP_OPTIONS.fixed_step,
+    return {"dtype": dtype, "devices": ndev, "processes": jax.process_count(), "rtol": SWEEP_ACCURACY.rtol,
+            "atol": SWEEP_ACCURACY.atol, "fixed_step": SWEEP_ACCURACY.fixed_step,
             "compile_seconds": {str(k): v for k, v in compile_s.items()}, "rows": rows}
 
 

@@ -27,45 +27,46 @@ import jax  # noqa: E402
 
 jax.config.update("jax_enable_x64", True)
 
-import equinox as eqx  # noqa: E402
 import jax.numpy as jnp  # noqa: E402
 import numpy as np  # noqa: E402
 import optax  # noqa: E402
 
+import amphijax  # noqa: E402
 from amphijax.aircraft import load_aircraft  # noqa: E402
-from amphijax.cli import run_takeoff  # noqa: E402
-from amphijax.design import PARAMETERS, DesignView, write_values  # noqa: E402
-from amphijax.dynamics import TH  # noqa: E402
+from amphijax.design import DesignView, write_values  # noqa: E402
 from amphijax.indicators import INDICATORS, flight_test  # noqa: E402
-from amphijax.simulate import STATUS, rest_wave_table, simulate  # noqa: E402
+from amphijax.solve import rest_wave_table, simulate_with_history  # noqa: E402
+from amphijax.status import LABELS, Status  # noqa: E402
 
 CALIBRATED = (  # (name, documented starting value, scale of one unit of the optimiser's variable)
-    ("thrust_scale", 1.0, 0.1),
-    ("wave_resistance_factor", 1.0, 0.3),
-    ("pitch_damping_cmqw", -3.0, 1.0),
-    ("pitch_gain", 4.0, 1.0),
-    ("pitch_integral_gain_per_s", 0.2, 0.1),
-    ("lift_at_zero_alpha", 0.9, 0.1),
-    ("idle_throttle", 0.27, 0.05),
-    ("throttle_ramp_time_s", 25.0, 2.0),
+    ("propulsion.thrust_scale", 1.0, 0.1),
+    ("hydrodynamics.wave_resistance_factor", 1.0, 0.3),
+    ("hydrodynamics.pitch_damping_cmqw", -3.0, 1.0),
+    ("pilot.pitch_gain", 4.0, 1.0),
+    ("pilot.pitch_integral_gain_per_s", 0.2, 0.1),
+    ("aerodynamics.lift_at_zero_alpha", 0.9, 0.1),
+    ("propulsion.idle_throttle", 0.27, 0.05),
+    ("pilot.throttle_ramp_time_s", 25.0, 2.0),
 )
 FITTED = (
     "liftoff_time_s", "liftoff_distance_m", "liftoff_velocity_mps",
     "pitch_peak_time_s", "pitch_peak_deg", "pitch_liftoff_deg",
 )
 WEIGHTS = (3.0, 3.0, 3.0, 1.0, 1.0, 1.0)  # the liftoff triplet matters most (3 % goal)
-BOUNDS = {"thrust_scale": (0.5, 2.0), "wave_resistance_factor": (0.2, 5.0), "pitch_damping_cmqw": (-50.0, -0.01),
-          "pitch_gain": (0.2, 20.0), "pitch_integral_gain_per_s": (0.0, 2.0), "lift_at_zero_alpha": (0.3, 1.5),
-          "idle_throttle": (0.05, 0.6), "throttle_ramp_time_s": (18.0, 32.0)}
+BOUNDS = {"propulsion.thrust_scale": (0.5, 2.0), "hydrodynamics.wave_resistance_factor": (0.2, 5.0),
+          "hydrodynamics.pitch_damping_cmqw": (-50.0, -0.01), "pilot.pitch_gain": (0.2, 20.0),
+          "pilot.pitch_integral_gain_per_s": (0.0, 2.0), "aerodynamics.lift_at_zero_alpha": (0.3, 1.5),
+          "propulsion.idle_throttle": (0.05, 0.6), "pilot.throttle_ramp_time_s": (18.0, 32.0)}
+HISTORY_DT = 0.1  # [s] spacing of the (differentiable) pitch history the peak is taken over
 
 
 def fitted_quantities(ac, table):
     """The fitted indicators as smooth functions of the aircraft (soft arg-max for the peak)."""
-    r = simulate(ac, table=table)
-    water = jnp.isfinite(r.times) & (r.times < r.liftoff_time)
-    th = jnp.where(water, r.states[:, TH], -1.0)
+    r, history = simulate_with_history(ac, table=table, history_dt=HISTORY_DT, history_forces=False)
+    water = jnp.isfinite(history.time) & (history.time < r.liftoff_time)
+    th = jnp.where(water, history.records["pitch"], -1.0)
     w = jax.nn.softmax(jnp.where(water, th / jnp.radians(0.05), -jnp.inf))
-    t = jnp.where(water, r.times, 0.0)
+    t = jnp.where(water, history.time, 0.0)
     return {
         "liftoff_time_s": r.liftoff_time,
         "liftoff_distance_m": r.liftoff_distance,
@@ -98,10 +99,10 @@ def calibrate(ac, iterations=60, learning_rate=0.05, log=print):
     t0 = time.time()
     for it in range(iterations):
         (value, (errs, status)), g = step(z)
-        if int(status) == 0 and float(value) < best[0]:
+        if int(status) == Status.LIFTED_OFF and float(value) < best[0]:
             best = (float(value), z)
         log(f"iter {it:3d}  loss {float(value):.3e}  max |err| {100 * float(jnp.max(jnp.abs(errs))):6.2f} %  "
-            f"status {STATUS[int(status)]}  ({time.time() - t0:5.1f} s)")
+            f"status {LABELS[int(status)]}  ({time.time() - t0:5.1f} s)")
         updates, state = opt.update(g, state)
         z = optax.apply_updates(z, updates)
         z = (jnp.clip(p0 + scale * z, lo, hi) - p0) / scale
@@ -134,20 +135,21 @@ def main(argv=None):
     view, fitted, value = calibrate(ac, args.iterations, args.learning_rate)
     print("\nfitted coefficients (file units):")
     for (n, v0, _), v in zip(CALIBRATED, np.asarray(fitted)):
-        print(f"  {n:28s} {v0:10.5g} -> {v:10.5g}")
+        print(f"  {n:36s} {v0:10.5g} -> {v:10.5g}")
     if not args.dry_run:
-        write_values(args.aircraft, {(PARAMETERS[n].section, PARAMETERS[n].key): float(v) for n, v in zip(view.names, fitted)})
+        write_values(args.aircraft, {n: float(v) for n, v in zip(view.names, fitted)})
         _write_calibration_section(args.aircraft, view.names)
         print(f"wrote {args.aircraft}")
     new = view.apply(ac, jnp.asarray(fitted))
-    result, _, ind = run_takeoff(new)
+    run = amphijax.takeoff(new)
+    ind = {k: (float("nan") if v is None else v) for k, v in run.indicators.items()}  # None: not reached
     ft = flight_test()["flight_test"]
     for title, keys in (("FITTED", [k for k, _, _ in INDICATORS if k in FITTED]),
                         ("PREDICTED", [k for k, _, _ in INDICATORS if k not in FITTED])):
         print(f"\n{title} indicators: flight test, amphijax, error %")
         for k in keys:
             print(f"  {k:24s} {ft[k]:9.4g} {ind[k]:9.4g} {100 * (ind[k] - ft[k]) / ft[k]:7.2f}")
-    print(f"\nstatus: {STATUS[int(result.status)]}, objective {value:.3e}")
+    print(f"\nstatus: {run.status.label}, objective {value:.3e}")
     return 0
 
 

@@ -39,48 +39,60 @@ import jax.numpy as jnp  # noqa: E402
 import numpy as np  # noqa: E402
 import optax  # noqa: E402
 
+import amphijax  # noqa: E402
+from amphijax import Accuracy  # noqa: E402
 from amphijax.aircraft import load_aircraft  # noqa: E402
-from amphijax.cli import run_takeoff  # noqa: E402
 from amphijax.constants import G, RHO_WATER  # noqa: E402
 from amphijax.design import DesignView  # noqa: E402
-from amphijax.dynamics import TH, VX, TakeoffArgs, forces  # noqa: E402
+from amphijax.dynamics import TakeoffArgs, forces  # noqa: E402
 from amphijax.hull import flotation, hull_points, hydrostatics  # noqa: E402
 from amphijax.pilot import sample_cue_noise  # noqa: E402
 from amphijax.hydro.forces import water_forces  # noqa: E402
 from amphijax.hydro.planing import porpoising_critical_trim  # noqa: E402
-from amphijax.simulate import STATUS, SolverOptions, simulate  # noqa: E402
+from amphijax.solve import simulate_with_history  # noqa: E402
+from amphijax.status import LABELS, Status  # noqa: E402
 
-NAMES = ("step_position_m", "deadrise_deg", "cg_x_m", "cg_z_m")
+NAMES = ("hull.step_x_m", "hull.step_deadrise_deg", "mass.cg_x_m", "mass.cg_z_m")
 SCALE = np.array([0.25, 2.0, 0.25, 0.25])  # one unit of the optimiser's variable, per parameter
 LOWER_TRIM = np.radians(2.0)
 MAX_PITCH = np.radians(9.0)
-OPTIONS = SolverOptions(rtol=1e-7, atol=1e-9, history_dt=0.1)
+ACCURACY = Accuracy(rtol=1e-7, atol=1e-9)
+HISTORY_DT = 0.1  # [s] spacing of the (differentiable) history the constraints are checked on
+
+
+def takeoff_with_history(ac):
+    """(TakeoffResult, History) of one calm takeoff, the history differentiable."""
+    return simulate_with_history(ac, accuracy=ACCURACY, history_dt=HISTORY_DT, history_forces=False)
 
 
 def bounds(v0):
     return (v0 + np.array([-1.0, -7.0, -1.0, -0.5]), v0 + np.array([1.0, 8.0, 1.0, 0.5]))
 
 
-def constraints(ac, r):
-    """Constraint violations (≤ 0 is satisfied), in radians or normalised units."""
+def constraints(ac, r, history):
+    """Constraint violations (≤ 0 is satisfied), in radians or normalised units, of the takeoff
+    ``r`` with its ``history`` (:func:`takeoff_with_history`)."""
     m = ac.mass
-    water = jnp.isfinite(r.times) & (r.times < r.liftoff_time)
-    ys = jnp.where(water[:, None], r.states, r.states[0])
+    water = jnp.isfinite(history.time) & (history.time < r.liftoff_time)
+    body = ("altitude", "pitch", "forward_speed", "climb_rate", "pitch_rate")
+    ys = {k: jnp.where(water, history.records[k], history.records[k][0]) for k in body}
 
     def band(y):
-        w = water_forces(ac.hull, ac.hydro, None, m.cg_x, m.cg_z, y[1], y[TH], y[VX], y[3], y[5])
+        w = water_forces(ac.hull, ac.hydro, None, m.cg_x, m.cg_z, y["altitude"], y["pitch"], y["forward_speed"],
+                         y["climb_rate"], y["pitch_rate"])
         load = jnp.maximum(w.up, 1.0)  # the load the water carries
-        cl = load / (0.5 * RHO_WATER * y[VX] ** 2 * ac.hull.beam**2 + 1e-6)
+        cl = load / (0.5 * RHO_WATER * y["forward_speed"] ** 2 * ac.hull.beam**2 + 1e-6)
         critical = porpoising_critical_trim(cl, ac.hull.step_deadrise)
         x = jnp.sqrt(cl / 2.0)
         in_chart = (x >= 0.13) & (x <= 0.30)  # the chart's validity (Savitsky 1964 Fig. 17)
-        planing = (y[VX] / jnp.sqrt(G * ac.hull.beam) >= 3.0) & (w.mean_ratio < 3.0) & (w.mean_ratio > 0.05) & in_chart
-        return jnp.where(planing, LOWER_TRIM - y[TH], -1.0), jnp.where(planing, y[TH] - critical, -1.0)
+        planing = ((y["forward_speed"] / jnp.sqrt(G * ac.hull.beam) >= 3.0) & (w.mean_ratio < 3.0)
+                   & (w.mean_ratio > 0.05) & in_chart)
+        return jnp.where(planing, LOWER_TRIM - y["pitch"], -1.0), jnp.where(planing, y["pitch"] - critical, -1.0)
 
     low, high = jax.vmap(band)(ys)
     low = jnp.where(water, low, -1.0)
     high = jnp.where(water, high, -1.0)
-    peak = jnp.max(jnp.where(water, r.states[:, TH], -1.0)) - MAX_PITCH
+    peak = jnp.max(jnp.where(water, history.records["pitch"], -1.0)) - MAX_PITCH
     fl = flotation(ac.hull, m.mass, m.cg_x, m.cg_z)
     stiffness = jax.grad(lambda th: hydrostatics(ac.hull, m.cg_x, m.cg_z, fl.altitude, th).buoyancy_moment)(fl.pitch)
     f = forces(r.liftoff_time, r.liftoff_state,
@@ -98,8 +110,8 @@ class Problem:
         self.view = DesignView(NAMES)
         self.v0 = np.asarray(self.view.values(ac))
         self.lo, self.hi = bounds(self.v0)
-        r0 = eqx.filter_jit(lambda a: simulate(a, options=OPTIONS))(ac)
-        ref = {k: float(v) for k, v in eqx.filter_jit(constraints)(ac, r0).items()}
+        r0, h0 = eqx.filter_jit(takeoff_with_history)(ac)
+        ref = {k: float(v) for k, v in eqx.filter_jit(constraints)(ac, r0, h0).items()}
         # allowances: zero, or the reference's own violation where it has one
         self.allowance = {k: max(v, 0.0) for k, v in ref.items()}
         allowance = self.allowance
@@ -107,13 +119,13 @@ class Problem:
         def objective(z):
             v = self.v0 + SCALE * z
             a = self.view.apply(ac, v)
-            r = simulate(a, options=OPTIONS)
-            c = {k: v - allowance[k] for k, v in constraints(a, r).items()}  # ≤ 0: satisfied
+            r, h = takeoff_with_history(a)
+            c = {k: v - allowance[k] for k, v in constraints(a, r, h).items()}  # ≤ 0: satisfied
             viol = sum(jax.nn.relu(c[k]) ** 2 for k in ("porpoising_lower", "porpoising_upper", "pitch_peak",
                                                           "flying_liftoff"))
             pen = 1e6 * viol + 1e4 * jax.nn.relu(c["static_stability"]) ** 2
             bnd = jnp.sum(jax.nn.relu(v - self.hi) ** 2 + jax.nn.relu(self.lo - v) ** 2)
-            lifted = r.status == 0
+            lifted = r.status == Status.LIFTED_OFF
             value = jnp.where(lifted, r.liftoff_distance, 2000.0 + r.max_speed * 0) + pen + 1e4 * bnd
             return value, (r.liftoff_distance, r.status, c)
 
@@ -134,10 +146,10 @@ def optimise_gradient(problem, iterations, lr=0.2, log=print):
         (f, (dist, status, c)), g = problem.value_and_grad(z)
         sims += 1
         history.append(float(f))
-        feasible = int(status) == 0 and all(float(v) <= 0.0 for v in c.values())
+        feasible = int(status) == Status.LIFTED_OFF and all(float(v) <= 0.0 for v in c.values())
         if feasible and float(f) < best[0]:
             best = (float(f), z)
-        log(f"iter {it:3d}  objective {float(f):9.3f} m  liftoff {float(dist):8.2f} m  status {STATUS[int(status)]}  "
+        log(f"iter {it:3d}  objective {float(f):9.3f} m  liftoff {float(dist):8.2f} m  status {LABELS[int(status)]}  "
             + "  ".join(f"{k} {float(v):+.2e}" for k, v in c.items()))
         updates, state = opt.update(g, state)
         z = optax.apply_updates(z, updates)
@@ -174,19 +186,20 @@ def main(argv=None):
     (best_f, best_z), hist, sims = optimise_gradient(prob, args.iterations)
     v_best = prob.v0 + SCALE * np.asarray(best_z)
     final = prob.view.apply(ac, jnp.asarray(v_best))
-    r0 = eqx.filter_jit(lambda a: simulate(a, options=OPTIONS))(ac)
-    r1 = eqx.filter_jit(lambda a: simulate(a, options=OPTIONS))(final)
-    c1 = {k: float(v) - prob.allowance[k] for k, v in eqx.filter_jit(constraints)(final, r1).items()}
+    r0, _ = eqx.filter_jit(takeoff_with_history)(ac)
+    r1, h1 = eqx.filter_jit(takeoff_with_history)(final)
+    c1 = {k: float(v) - prob.allowance[k] for k, v in eqx.filter_jit(constraints)(final, r1, h1).items()}
     print(f"constraint allowances (the reference's own violations): {prob.allowance}")
-    ok = all(v <= 1e-9 for v in c1.values()) and int(r1.status) == 0
+    ok = all(v <= 1e-9 for v in c1.values()) and int(r1.status) == Status.LIFTED_OFF
     print("\nfinal design (re-simulated):")
     for n, a, b in zip(NAMES, prob.v0, v_best):
-        print(f"  {n:18s} {a:10.4f} -> {b:10.4f}")
+        print(f"  {n:22s} {a:10.4f} -> {b:10.4f}")
     d0, d1 = float(r0.liftoff_distance), float(r1.liftoff_distance)
     print(f"liftoff distance {d0:.2f} m -> {d1:.2f} m ({d1 - d0:+.2f} m, {100 * (d1 - d0) / d0:+.2f} %), "
-          f"status {STATUS[int(r1.status)]}, constraints {'met' if ok else 'VIOLATED'}: {c1}")
-    _, _, ind = run_takeoff(final)
-    print("indicators of the final design: " + ", ".join(f"{k} {v:.4g}" for k, v in ind.items()))
+          f"status {LABELS[int(r1.status)]}, constraints {'met' if ok else 'VIOLATED'}: {c1}")
+    ind = amphijax.takeoff(final).indicators
+    print("indicators of the final design: "
+          + ", ".join(f"{k} {float('nan') if v is None else v:.4g}" for k, v in ind.items()))  # None: not reached
     report = {"reference_liftoff_distance_m": d0, "optimised_liftoff_distance_m": d1,
               "design": dict(zip(NAMES, map(float, v_best))), "constraints": c1, "constraints_met": ok,
               "gradient_simulations": sims}

@@ -6,8 +6,8 @@ acceleration along the path, θ the pitch). The liftoff triplet fixes two integr
 those integrals (and a bounded rate of change, never slowing down), the smallest possible
 max_t n_x is a linear program; its value says whether the test's n_x peak (0.28) is consistent
 with its own liftoff numbers for a given pitch history, here the reference run's (the pitch the
-calibration fits: 7.5° peak, 4.2° at liftoff). If it is, a model that matches the triplet but not the n_x peak has the wrong
-acceleration history, not impossible data.
+calibration fits: 7.5° peak, 4.2° at liftoff). If it is, a model that matches the triplet but
+not the n_x peak has the wrong acceleration history, not impossible data.
 
     python optimise/load_factor_bound.py [AIRCRAFT] [--jerk G_PER_S] [--a-min G]
 """
@@ -62,8 +62,8 @@ def lowest_nx_peak(time, pitch, *, v0, v_lof, t_lof, x_lof, jerk=0.1, a_min=0.0,
 
 
 def main():
+    import amphijax
     from amphijax.aircraft import load_aircraft
-    from amphijax.cli import run_takeoff
     from amphijax.indicators import flight_test
 
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -75,7 +75,8 @@ def main():
     ft = ref["flight_test"]
     nx0 = dict(ref.get("history_points", {}).get("nx", [])).get(0.0)
     ac = load_aircraft(args.aircraft)
-    _, hist, ind = run_takeoff(ac)
+    run = amphijax.takeoff(ac)
+    hist, ind = run.history, run.indicators
     water = hist["on_water"]
     a_model = np.gradient(hist["speed"], hist["time"]) / G
     print(f"{args.aircraft}: the run's own n_x peak {ind['nx_max']:.3f} at {ind['nx_max_time_s']:.1f} s "

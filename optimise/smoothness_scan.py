@@ -12,7 +12,7 @@ detector, :func:`unexplained_change`). Writes out/smoothness/scan.png and
 benchmarks/results/smoothness.json.
 
     python optimise/smoothness_scan.py [--points N]
-    python optimise/smoothness_scan.py --zoom step_position_m -0.095 -0.065 [--points 31]
+    python optimise/smoothness_scan.py --zoom hull.step_x_m -0.095 -0.065 [--points 31]
 
 ``--zoom NAME LO HI`` scans NAME from reference+LO to reference+HI (file units) instead, to
 resolve a bend: the AD gradient against central differences at that spacing, the slope range,
@@ -36,12 +36,12 @@ import equinox as eqx  # noqa: E402
 import jax.numpy as jnp  # noqa: E402
 import numpy as np  # noqa: E402
 
-from amphijax import SolverOptions, load_aircraft, simulate  # noqa: E402
+from amphijax import Accuracy, load_aircraft, simulate  # noqa: E402
 from amphijax.design import DesignView  # noqa: E402
 from amphijax.sensitivity import DEFAULT_DESIGN  # noqa: E402
 
-OPTIONS = SolverOptions(rtol=1e-9, atol=1e-11, history_dt=0.0)
-ZERO_RANGE = {"speed_gain_per_mps": (0.0, 0.04)}  # scan ranges of parameters whose reference is 0
+ACCURACY = Accuracy(rtol=1e-9, atol=1e-11)
+ZERO_RANGE = {"pilot.speed_gain_per_mps": (0.0, 0.04)}  # scan ranges of parameters whose reference is 0
 
 
 def scan(ac, name, points):
@@ -55,7 +55,7 @@ def scan(ac, name, points):
     grid = np.linspace(lo, hi, points)
 
     def one(v):
-        f = lambda u: simulate(view.apply(ac, u[None]), options=OPTIONS).liftoff_distance  # noqa: E731
+        f = lambda u: simulate(view.apply(ac, u[None]), accuracy=ACCURACY).liftoff_distance  # noqa: E731
         value, grad = jax.value_and_grad(f)(v)
         return value, grad
 
@@ -86,21 +86,21 @@ def unexplained_change(grid, values, grads):
 
 def zoom(ac, name, lo, hi, points):
     """Fine scan of one parameter around a bend, with the step keel's exit at each point."""
-    from amphijax.dynamics import H, TH
     from amphijax.hull import raw_step_height
+    from amphijax.solve import simulate_with_history
 
     view = DesignView([name])
     v0 = float(view.values(ac)[0])
     grid = v0 + np.linspace(lo, hi, points)
-    opts = SolverOptions(rtol=OPTIONS.rtol, atol=OPTIONS.atol, history_dt=0.05)
 
     def one(v):
         def f(u):
             a = view.apply(ac, u[None])
-            r = simulate(a, options=opts)
+            r, history = simulate_with_history(a, accuracy=ACCURACY, history_dt=0.05, history_forces=False)
             m = a.mass
-            height = jax.vmap(lambda y: raw_step_height(a.hull, m.cg_x, m.cg_z, y[H], y[TH]))(r.states)
-            before = (r.times < r.liftoff_time) & (r.times > r.liftoff_time - 4.0)
+            height = jax.vmap(lambda h, th: raw_step_height(a.hull, m.cg_x, m.cg_z, h, th))(
+                history.records["altitude"], history.records["pitch"])
+            before = (history.time < r.liftoff_time) & (history.time > r.liftoff_time - 4.0)
             skim = jnp.max(jnp.where(before, height, -jnp.inf))
             return r.liftoff_distance, skim
 
@@ -130,9 +130,11 @@ def main(argv=None):
     res.mkdir(parents=True, exist_ok=True)
     if args.zoom:
         z = zoom(ac, args.zoom[0], float(args.zoom[1]), float(args.zoom[2]), args.points or 31)
-        print(f"{z['parameter']}: spacing {z['spacing']:.3g}; slope {z['slope_range'][0]:.4g}..{z['slope_range'][1]:.4g} "
+        lo, hi = z["slope_range"]
+        print(f"{z['parameter']}: spacing {z['spacing']:.3g}; slope {lo:.4g}..{hi:.4g} "
               f"m per unit; AD vs central FD: median {z['fd_vs_ad_median_rel']:.2e}, max {z['fd_vs_ad_max_rel']:.2e} "
-              f"(of the largest |slope|); change not explained by the gradients: max {z['unexplained_change_max_m']:.2e} m "
+              f"(of the largest |slope|); change not explained by the gradients: "
+              f"max {z['unexplained_change_max_m']:.2e} m "
               f"at {z['unexplained_change_at'][0]:.6g}..{z['unexplained_change_at'][1]:.6g}")
         for g, v, d, k in zip(z["grid"], z["liftoff_distance_m"], z["gradient"], z["step_skim_max_m"]):
             print(f"  {g:12.6g}  liftoff {v:10.4f} m  slope {d:10.4g}  step keel's highest point in the 4 s before "
@@ -145,7 +147,7 @@ def main(argv=None):
     for name in DEFAULT_DESIGN:
         r = scan(ac, name, args.points)
         results[name] = r
-        print(f"{name:28s} distance {r['range_m'][0]:8.2f}..{r['range_m'][1]:8.2f} m   "
+        print(f"{name:31s} distance {r['range_m'][0]:8.2f}..{r['range_m'][1]:8.2f} m   "
               f"roughness {r['second_difference_roughness']:.2e}   FD-vs-AD slope {r['fd_vs_ad_slope_max_rel']:.2e}   "
               f"unexplained change {r['unexplained_change_max_m']:.2e} m at {r['unexplained_change_at'][0]:.5g}.."
               f"{r['unexplained_change_at'][1]:.5g} (median {r['unexplained_change_median_m']:.1e})")

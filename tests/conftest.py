@@ -12,3 +12,22 @@ jax.config.update("jax_num_cpu_devices", 2)
 jax.config.update("jax_persistent_cache_min_compile_time_secs", 0.5)
 if os.environ.get("JAX_COMPILATION_CACHE_DIR"):
     jax.config.update("jax_compilation_cache_dir", os.environ["JAX_COMPILATION_CACHE_DIR"])
+
+
+import pytest  # noqa: E402
+
+
+@pytest.fixture(scope="session")
+def reference_aircraft():
+    """The built-in reference aircraft (float64)."""
+    from amphijax import load_aircraft
+
+    return load_aircraft("ag600-class")
+
+
+@pytest.fixture(scope="session")
+def reference_takeoff(reference_aircraft):
+    """The reference takeoff with histories, compiled and run once per test process."""
+    from amphijax import takeoff
+
+    return takeoff(reference_aircraft)

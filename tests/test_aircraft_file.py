@@ -105,6 +105,42 @@ def test_round_trip_is_exact(reference, round_tripped):
     assert [k for k in a if not np.array_equal(a[k], b[k])] == []
 
 
+def test_save_like_keeps_the_comments_and_writes_the_new_values(reference, tmp_path):
+    """save_aircraft(..., like=file) keeps the file's comments and layout, writes the changed
+    values (scalars and arrays) and loads back to the same tree."""
+    import equinox as eqx
+    import jax.numpy as jnp
+
+    moved = eqx.tree_at(lambda a: (a.mass.cg_x, a.pilot.reference_pitch), reference,
+                        (jnp.asarray(1.05), reference.pilot.reference_pitch + 0.01))
+    path = tmp_path / "moved.toml"
+    save_aircraft(moved, path, like="ag600-class")
+    text = path.read_text()
+    original = REFERENCE.read_text()
+    kept = [line for line in original.splitlines() if line.startswith("#")]
+    assert all(line in text for line in kept)  # every comment line survives
+    assert "cg_x_m = 1.05" in text
+    back = load_aircraft(path)
+    a, _ = _leaves(moved)
+    b, _ = _leaves(back)
+    for k in a:  # angles through degrees: to 4 ulp, as the plain writer
+        np.testing.assert_allclose(b[k], a[k], rtol=4 * np.finfo(float).eps, atol=0, err_msg=k)
+
+
+def test_schema_is_derived_from_the_fields():
+    """Every described field of every section Module appears in the schema once, under its
+    file key, with its unit; the builder fills every field from it."""
+    from amphijax.aircraft import SCHEMA, sections
+    from amphijax.parameters import described_fields
+
+    for section, (_, cls) in sections().items():
+        keys = [f.key for _, f in described_fields(cls)]
+        assert len(keys) == len(set(keys)), section
+        assert set(keys) <= set(SCHEMA[section]), section
+    assert SCHEMA["hull"]["deadrise_deg"].unit == "deg" and SCHEMA["hull"]["deadrise_deg"].scale == np.pi / 180
+    assert SCHEMA["propulsion"]["shaft_power_kw"].scale == 1e3
+
+
 def test_built_in_name_and_path_agree(reference):
     a, ta = _leaves(reference)
     b, tb = _leaves(load_aircraft(str(REFERENCE)))

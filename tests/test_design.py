@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from amphijax import load_aircraft
-from amphijax.design import PARAMETERS, DesignView
+from amphijax.design import LEAVES, DesignView, known_names, parameter
 from amphijax.sensitivity import DEFAULT_DESIGN, design_jacobian, finite_difference_jacobian
 
 
@@ -21,7 +21,8 @@ def _leaves(tree):
 
 def test_design_view_round_trips_exactly(aircraft):
     """values → apply gives back the identical tree, and apply → values gives the vector."""
-    view = DesignView(sorted(PARAMETERS))
+    names = [n for n in known_names() if not n.endswith("[i]")] + ["hull.keel_z_m[3]", "pilot.pitch_reference_deg[-1]"]
+    view = DesignView(names)
     v = view.values(aircraft)
     back = view.apply(aircraft, v)
     assert all(np.array_equal(a, b) for a, b in zip(_leaves(aircraft), _leaves(back)))
@@ -31,7 +32,36 @@ def test_design_view_round_trips_exactly(aircraft):
 
 def test_unknown_design_parameter_is_named(aircraft):
     with pytest.raises(KeyError, match="cg_y_m"):
-        DesignView(["cg_y_m"])
+        DesignView(["mass.cg_y_m"])
+    with pytest.raises(KeyError, match="did you mean"):
+        DesignView(["mass.cg_x"])
+    with pytest.raises(KeyError, match="an array"):
+        parameter("hull.deadrise_deg")
+
+
+def test_every_float_leaf_is_a_design_parameter_by_its_file_key(aircraft):
+    """Each differentiable leaf of the tree is reachable as section.key (element [0] for arrays), in
+    file units: degrees for angles, kW for power, µm for roughness; the gradient of a leaf
+    parameter is the tree gradient times the unit factor."""
+    leaves = eqx_leaf_count(aircraft)
+    names = [n + ("[0]" if LEAVES[n][3].kind == "array" else "") for n in LEAVES]
+    assert len(LEAVES) == leaves  # no float leaf without a file key
+    view = DesignView(names)
+    v = np.asarray(view.values(aircraft))
+    by_name = dict(zip(names, v))
+    assert by_name["hull.step_x_m"] == float(aircraft.hull.step_x)
+    assert by_name["hull.afterbody_keel_angle_deg"] == pytest.approx(7.0, rel=1e-15)
+    assert by_name["propulsion.shaft_power_kw"] == pytest.approx(float(aircraft.propulsion.shaft_power) / 1e3)
+    assert by_name["hydrodynamics.hull_roughness_um"] == pytest.approx(150.0)
+    assert view.units[names.index("hull.deadrise_deg[0]")] == "deg"
+    g = jax.grad(lambda u: view.apply(aircraft, u).hull.afterbody_keel_angle)(jnp.asarray(v))
+    assert float(g[names.index("hull.afterbody_keel_angle_deg")]) == pytest.approx(np.pi / 180.0, rel=1e-15)
+
+
+def eqx_leaf_count(ac):
+    import equinox as eqx
+
+    return len(jax.tree_util.tree_leaves(eqx.filter(ac, eqx.is_inexact_array)))
 
 
 def test_design_gradients_match_finite_differences(aircraft):

@@ -18,8 +18,8 @@ import pytest
 from jax.sharding import AxisType, NamedSharding
 from jax.sharding import PartitionSpec as P
 
-from amphijax import SolverOptions, load_aircraft, simulate
-from amphijax.simulate import rest_wave_table
+from amphijax import load_aircraft, simulate
+from amphijax.solve import rest_wave_table
 
 N = 4
 
@@ -30,11 +30,10 @@ def setup():
     ac = eqx.tree_at(lambda a: a.pilot.dvarv, ac, jnp.asarray(0.02))
     table = rest_wave_table(ac)
     keys = jax.vmap(lambda i: jr.fold_in(jr.key(1234), i))(jnp.arange(N))
-    opts = SolverOptions(history_dt=0.0)
 
     @eqx.filter_jit
     def batch(ac, keys):
-        return jax.vmap(lambda k: simulate(ac, key=k, table=table, options=opts).liftoff_distance)(keys)
+        return jax.vmap(lambda k: simulate(ac, key=k, table=table).liftoff_distance)(keys)
 
     return ac, keys, batch
 

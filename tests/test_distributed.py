@@ -33,7 +33,7 @@ def test_two_processes_over_loopback(tmp_path):
     port = _free_port()
     env = {k: v for k, v in os.environ.items() if k != "XLA_FLAGS"}
     env["EQX_ON_ERROR"] = "nan"
-    common = [sys.executable, "-m", "amphijax.montecarlo", "montecarlo", "--samples", "8", "--dvarv", "0.05",
+    common = [sys.executable, "-m", "amphijax.cli", "montecarlo", "--samples", "8", "--dvarv", "0.05",
               "--seed", "5", "--lanes", "4", "--gradient-samples", "0", "--json",
               "--coordinator", f"127.0.0.1:{port}", "--num-processes", "2"]
     procs = [subprocess.Popen(common + ["--process-id", str(i), "--out", str(tmp_path / f"p{i}")], env=env,

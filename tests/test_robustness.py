@@ -2,7 +2,7 @@
 
 Hypothesis samples the reference aircraft's parameters inside and beyond their valid ranges
 (300 examples, derandomised so CI is reproducible). Each must either fail validation with an
-InputError before tracing, or simulate to a status from STATUS with finite indicators; never
+InputError before tracing, or simulate to a Status with finite indicators; never
 another exception and never NaN under 'lifted off'.
 """
 
@@ -15,13 +15,13 @@ import pytest
 from hypothesis import HealthCheck, event, given, settings
 from hypothesis import strategies as st
 
-from amphijax import SolverOptions, simulate
+from amphijax import simulate
 from amphijax.aircraft import build_aircraft, read_aircraft_document
-from amphijax.simulate import LIFTED_OFF, STATUS
+from amphijax.status import LABELS, Status
 from amphijax.validation import InputError
 
 _, REFERENCE = read_aircraft_document("ag600-class")
-RUN = eqx.filter_jit(lambda ac, key: simulate(ac, key=key, options=SolverOptions(history_dt=0.0)))
+RUN = eqx.filter_jit(lambda ac, key: simulate(ac, key=key))
 
 # (section, key, valid range, beyond range): most draws are valid designs, some are not
 FIELDS = [
@@ -70,9 +70,9 @@ def test_error_or_honest_status(doc, seed):
         return
     r = RUN(ac, jr.key(seed))
     code = int(r.status)
-    assert 0 <= code < len(STATUS)
-    event(STATUS[code])
-    if code == LIFTED_OFF:
+    assert 0 <= code < len(LABELS)
+    event(LABELS[code])
+    if code == Status.LIFTED_OFF:
         for name in ("liftoff_time", "liftoff_distance", "liftoff_speed", "liftoff_pitch", "screen_time",
                      "screen_distance", "screen_speed"):
             value = float(getattr(r, name))
@@ -98,4 +98,4 @@ def test_bad_design_status(thrust_scale, expected):
     doc = copy.deepcopy(REFERENCE)
     doc["propulsion"]["thrust_scale"] = thrust_scale
     r = RUN(build_aircraft("weak", doc), jr.key(0))
-    assert STATUS[int(r.status)] == expected
+    assert Status(int(r.status)).label == expected

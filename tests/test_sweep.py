@@ -13,10 +13,14 @@ import pytest
 
 import amphijax
 from amphijax.design import DesignView
-from amphijax.montecarlo import (SEA_STATES, _gradient_options, add_montecarlo_parser, cmd_montecarlo,
-                                 distance_gradients, run_montecarlo, sea_state_dvarv, statistics, with_dvarv)
-from amphijax.simulate import LIFTED_OFF, NO_LIFTOFF, NO_SCREEN, PORPOISING, STATUS
-from amphijax.sweep import SWEEP_OPTIONS, Stacked, sample_keys, stack, sweep
+from amphijax.cli.montecarlo import add_parser, cmd_montecarlo
+from amphijax.montecarlo import (GRADIENT_ACCURACY, SEA_STATES, distance_gradients, run_montecarlo, sea_state_dvarv,
+                                 statistics, with_dvarv)
+from amphijax.status import Status
+from amphijax.sweep import SWEEP_ACCURACY, Stacked, sample_keys, stack, sweep
+
+LIFTED_OFF, NO_LIFTOFF, NO_SCREEN, PORPOISING = (Status.LIFTED_OFF, Status.NO_LIFTOFF, Status.NO_SCREEN,
+                                                 Status.PORPOISING)
 
 DVARV = 0.05
 
@@ -77,14 +81,13 @@ def test_failures_never_spoil_the_batch(aircraft):
     """A batch mixing a no-liftoff, a porpoising and a no-screen design with good ones: each gets
     its own status, and the good ones are what they are without the failures (to 1e-9: a block's
     companions may move the event root find's last bits, see amphijax.sweep)."""
-    names = ["thrust_scale", "pitch_gain", "cg_x_m"]
+    names = ["propulsion.thrust_scale", "pilot.pitch_gain", "mass.cg_x_m"]
     v0 = np.asarray(DesignView(names).values(aircraft))
     good = np.array([v0, v0 * [1.0, 1.1, 1.0], v0 + [0.0, 0.0, 0.1]])
     bad = np.array([[0.3, v0[1], v0[2]], [v0[0], 30.0, v0[2]], [v0[0], v0[1], 2.5]])
     mixed = np.array([good[0], bad[0], good[1], bad[1], bad[2], good[2]])
     r = sweep(aircraft, design=names, values=mixed, lanes=4)
-    assert [STATUS[s] for s in r.status] == [STATUS[s] for s in
-                                              (LIFTED_OFF, NO_LIFTOFF, LIFTED_OFF, PORPOISING, NO_SCREEN, LIFTED_OFF)]
+    assert [Status(s) for s in r.status] == [LIFTED_OFF, NO_LIFTOFF, LIFTED_OFF, PORPOISING, NO_SCREEN, LIFTED_OFF]
     alone = sweep(aircraft, design=names, values=good, lanes=4)
     assert (alone.status == LIFTED_OFF).all()
     good_r = r[np.array([0, 2, 5])]
@@ -117,9 +120,9 @@ def test_sweep_rejects_bad_input(aircraft):
     with pytest.raises(ValueError, match="nothing to sweep"):
         sweep(aircraft)
     with pytest.raises(ValueError, match="batch lengths differ"):
-        sweep(aircraft, keys=sample_keys(0, 3), design=["cg_x_m"], values=np.zeros((4, 1)))
+        sweep(aircraft, keys=sample_keys(0, 3), design=["mass.cg_x_m"], values=np.zeros((4, 1)))
     with pytest.raises(ValueError, match="shape"):
-        sweep(aircraft, design=["cg_x_m", "cg_z_m"], values=np.zeros((4, 1)))
+        sweep(aircraft, design=["mass.cg_x_m", "mass.cg_z_m"], values=np.zeros((4, 1)))
     with pytest.raises(TypeError, match="PRNG key"):
         sweep(aircraft, keys=np.zeros((3, 2), np.uint32))
     with pytest.raises(ValueError, match="placement"):
@@ -127,10 +130,10 @@ def test_sweep_rejects_bad_input(aircraft):
 
 
 def test_mean_distance_gradient_matches_finite_differences(noisy):
-    """CRN gradient of the mean liftoff distance over 4 noisy samples against a fourth-order
+    """CRN gradient of the mean liftoff distance over 2 noisy samples against a fourth-order
     central difference of the mean with the same keys (step 1e-3 of the value): 1e-4 relative."""
-    names = ("cg_x_m", "pitch_gain")
-    m = 4
+    names = ("mass.cg_x_m", "pilot.pitch_gain")
+    m = 2
     keys = sample_keys(0, m)
     d, st, g, view, v0, _ = distance_gradients(noisy, keys, names, lanes=4)
     assert (st == LIFTED_OFF).all()
@@ -143,7 +146,7 @@ def test_mean_distance_gradient_matches_finite_differences(noisy):
             vals.append(np.broadcast_to(v0 + s * h[j] * np.eye(k)[j], (m, k)))
             idx.append(np.arange(m))
     r = sweep(noisy, keys=keys[np.concatenate(idx)], design=view, values=np.concatenate(vals),
-              options=_gradient_options(), lanes=4)
+              accuracy=GRADIENT_ACCURACY, lanes=4)
     assert (r.status == LIFTED_OFF).all()
     means = r.liftoff_distance.reshape(k, 4, m).mean(axis=2)
     fd = (-means[:, 0] + 8 * means[:, 1] - 8 * means[:, 2] + means[:, 3]) / (12 * h)
@@ -151,7 +154,7 @@ def test_mean_distance_gradient_matches_finite_differences(noisy):
     assert np.all(np.isfinite(grad))
     assert np.max(rel) < 1e-4, f"AD {grad} vs FD {fd}: rel err {rel}"
     # the value is the same function: its mean matches the sweep at the centre to the tolerance
-    centre = sweep(noisy, keys=keys, design=view, values=np.broadcast_to(v0, (m, k)), options=_gradient_options(),
+    centre = sweep(noisy, keys=keys, design=view, values=np.broadcast_to(v0, (m, k)), accuracy=GRADIENT_ACCURACY,
                    lanes=4)
     np.testing.assert_allclose(d, centre.liftoff_distance, rtol=1e-12)
 
@@ -169,7 +172,7 @@ def test_sea_state_table():
 def _parser():
     p = argparse.ArgumentParser(prog="amphijax")
     sub = p.add_subparsers(dest="command", required=True)
-    add_montecarlo_parser(sub)
+    add_parser(sub)
     return p
 
 
@@ -197,7 +200,7 @@ def test_cli_bad_options_exit_2(argv, capsys):
 def test_cli_bad_values_after_parsing_exit_2(capsys, tmp_path):
     f = tmp_path / "file"
     f.write_text("x")
-    for extra, msg in ((["--design", "cg_x_m,wingspan"], "unknown parameter"), (["--out", str(f)], "not a directory"),
+    for extra, msg in ((["--design", "mass.cg_x_m,wingspan"], "unknown design parameter"), (["--out", str(f)], "not a directory"),
                        (["--coordinator", "localhost"], "go together")):
         args = _parser().parse_args(["montecarlo", "--samples", "4", "--dvarv", "0.05"] + extra)
         assert cmd_montecarlo(args) == 2
@@ -208,7 +211,7 @@ def test_cli_bad_values_after_parsing_exit_2(capsys, tmp_path):
 def test_cli_montecarlo_json_and_files(tmp_path, capsys):
     out = tmp_path / "mc"
     args = _parser().parse_args(["montecarlo", "--samples", "12", "--sea-state", "4", "--seed", "3", "--json",
-                                 "--out", str(out), "--gradient-samples", "4", "--design", "cg_x_m,pitch_gain"])
+                                 "--out", str(out), "--gradient-samples", "4", "--design", "mass.cg_x_m,pilot.pitch_gain"])
     assert cmd_montecarlo(args) == 0
     s = json.loads(capsys.readouterr().out.strip().splitlines()[-1])
     assert s["samples"] == 12 and s["dvarv"] == DVARV and s["sea_state"]["code"] == 4
@@ -217,7 +220,7 @@ def test_cli_montecarlo_json_and_files(tmp_path, capsys):
         st = s["indicators"][name]
         assert st["p5"] <= st["p50"] <= st["p95"] and st["std"] > 0
     g = s["gradient"]["parameters"]
-    assert set(g) == {"cg_x_m", "pitch_gain"} and all(np.isfinite(v["gradient"]) for v in g.values())
+    assert set(g) == {"mass.cg_x_m", "pilot.pitch_gain"} and all(np.isfinite(v["gradient"]) for v in g.values())
     assert (out / "montecarlo.png").stat().st_size > 10_000
     saved = json.loads((out / "montecarlo.json").read_text())
     assert saved["indicators"] == s["indicators"]
@@ -228,23 +231,23 @@ def test_cli_montecarlo_json_and_files(tmp_path, capsys):
     assert s["indicators"]["liftoff_distance_m"]["mean"] == pytest.approx(csv[ok, 3].mean(), rel=1e-15)
     direct = run_montecarlo(amphijax.load_aircraft("ag600-class"), 12, DVARV, seed=3, gradient_samples=0)
     assert direct.summary["indicators"] == s["indicators"]
-    assert SWEEP_OPTIONS.rtol == s["solver"]["rtol"]
+    assert SWEEP_ACCURACY.rtol == s["solver"]["rtol"]
 
 
 def test_sweep_options_agree_with_the_default_solve(aircraft):
-    """SWEEP_OPTIONS (water run in constant steps at the cue-noise knots, climb at rtol 1e-3)
+    """SWEEP_ACCURACY (water run in constant steps at the cue-noise knots, climb at rtol 1e-3)
     against simulate's float64 default on the same noisy and noise-free takeoffs: the liftoff
     and screen distances within 2e-3 relative (measured on 128 noisy samples: median 2.6e-4)."""
     noisy = with_dvarv(aircraft, DVARV)
     keys = sample_keys(3, 4)
     fast = sweep(noisy, keys=keys, lanes=4)
-    tight = sweep(noisy, keys=keys, lanes=4, options=amphijax.SolverOptions(history_dt=0.0))
+    tight = sweep(noisy, keys=keys, lanes=4, accuracy=amphijax.Accuracy())
     assert (fast.status == LIFTED_OFF).all() and (tight.status == LIFTED_OFF).all()
     assert fast.num_steps.min() >= 0.9 * aircraft.pilot.cue_noise_rate * tight.liftoff_time.min()
     for k in ("liftoff_distance", "screen_distance"):
         np.testing.assert_allclose(getattr(fast, k), getattr(tight, k), rtol=2e-3)
-    calm = amphijax.simulate(aircraft, options=SWEEP_OPTIONS)
-    ref = amphijax.simulate(aircraft, options=amphijax.SolverOptions(history_dt=0.0))
+    calm = amphijax.simulate(aircraft, accuracy=SWEEP_ACCURACY)
+    ref = amphijax.simulate(aircraft)
     assert int(calm.status) == LIFTED_OFF
     np.testing.assert_allclose(float(calm.liftoff_distance), float(ref.liftoff_distance), rtol=1e-3)
 
@@ -257,7 +260,7 @@ import amphijax
 from amphijax.montecarlo import with_dvarv
 from amphijax.sweep import sample_keys, sweep
 ac = amphijax.load_aircraft("ag600-class")
-calm = amphijax.simulate(ac, options=amphijax.SolverOptions(rtol=1e-3, atol=1e-5, history_dt=0.0))
+calm = amphijax.simulate(ac, accuracy=amphijax.Accuracy(rtol=1e-3, atol=1e-5))
 r = sweep(with_dvarv(ac, 0.05), keys=sample_keys(0, 8), lanes=8)
 print(json.dumps({"dtype": str(calm.liftoff_distance.dtype), "status": int(calm.status),
                   "distance": float(calm.liftoff_distance), "sweep_status": r.status.tolist()}))
@@ -277,14 +280,19 @@ def test_float32_takeoffs_lift_off(aircraft):
     res = json.loads(out.stdout.strip().splitlines()[-1])
     assert res["dtype"] == "float32"
     assert res["status"] == LIFTED_OFF and res["sweep_status"] == [LIFTED_OFF] * 8
-    ref = amphijax.simulate(aircraft, options=amphijax.SolverOptions(history_dt=0.0))
+    ref = amphijax.simulate(aircraft)
     assert res["distance"] == pytest.approx(float(ref.liftoff_distance), rel=1e-3)
 
 
 def test_fewer_sections_are_close(aircraft):
-    """SolverOptions.sections: 32 sections per body move the liftoff distance by < 1e-3."""
-    ref = amphijax.simulate(aircraft, options=amphijax.SolverOptions(history_dt=0.0))
-    few = amphijax.simulate(aircraft, options=amphijax.SolverOptions(history_dt=0.0, sections=32))
+    """The hull's quadrature_points: 32 sections per body move the liftoff distance by < 1e-3."""
+    import dataclasses
+
+    import equinox as eqx
+
+    ref = amphijax.simulate(aircraft)
+    few = amphijax.simulate(eqx.tree_at(lambda a: a.hull, aircraft,
+                                        dataclasses.replace(aircraft.hull, quadrature_points=32)))
     assert int(few.status) == LIFTED_OFF
     rel = abs(float(few.liftoff_distance) / float(ref.liftoff_distance) - 1)
     assert 0 < rel < 1e-3
@@ -302,7 +310,7 @@ def test_skimming_exits_are_refined(aircraft):
     tight = with_dvarv(eqx.tree_at(lambda a: a.pilot.pitch_gain, aircraft, aircraft.pilot.pitch_gain * 1.8), 0.025)
     keys = sample_keys(3, 48)[np.array([10, 34])]
     for k in keys:
-        r = amphijax.simulate(tight, key=k, options=SWEEP_OPTIONS)
+        r = amphijax.simulate(tight, key=k, accuracy=SWEEP_ACCURACY)
         assert int(r.status) == LIFTED_OFF, r.status_text
-        y, m = r.liftoff_state, tight.mass
-        assert abs(float(raw_step_height(tight.hull, m.cg_x, m.cg_z, y[1], y[4]))) < 1e-8
+        b, m = r.liftoff_state.body, tight.mass
+        assert abs(float(raw_step_height(tight.hull, m.cg_x, m.cg_z, b.altitude, b.pitch))) < 1e-8

@@ -10,16 +10,19 @@ import numpy as np
 import optimistix as optx
 import pytest
 
-from amphijax import SolverOptions, load_aircraft, simulate
-from amphijax.cli import run_takeoff
+from amphijax import Accuracy, load_aircraft, simulate
 from amphijax.constants import G
-from amphijax.dynamics import (CQ, CT, DE, DP, N_STATES, NE, NP, PL1, PL2, TH, VX, VZ, H, Q, TakeoffArgs,
-                               flight_path_load_factors, forces, load_factors, vector_field)
+from amphijax.dynamics import RigidBody, TakeoffArgs, flight_path_load_factors, forces, load_factors
 from amphijax.hull import hull_points
 from amphijax.indicators import flight_test
-from amphijax.pilot import Pilot, neuromuscular_rates, sample_cue_noise, throttle_command, throttle_schedule
-from amphijax.simulate import LIFTED_OFF, NO_LIFTOFF, STATUS, rest_wave_table
+from amphijax.monitors import Monitors
+from amphijax.pilot import (Pilot, neuromuscular_rates, sample_cue_noise, steady_pilot_state, throttle_command,
+                            throttle_schedule)
+from amphijax.propulsion import EngineState
+from amphijax.solve import rest_wave_table
+from amphijax.state import State, pack, unpack, vector_field
 from amphijax.smooth import hermite_interp
+from amphijax.status import Status
 
 
 @pytest.fixture(scope="module")
@@ -28,8 +31,8 @@ def aircraft():
 
 
 @pytest.fixture(scope="module")
-def reference_run(aircraft):
-    return run_takeoff(aircraft)
+def reference_run(reference_takeoff):
+    return reference_takeoff.result, reference_takeoff.history, reference_takeoff.indicators
 
 
 def _airborne(ac, altitude):
@@ -42,11 +45,14 @@ def _airborne(ac, altitude):
     )
 
 
-def _state(altitude, speed, pitch, elevator, throttle, climb=0.0, q=0.0):
-    y = jnp.zeros(N_STATES)
-    return y.at[H].set(altitude).at[VX].set(speed).at[VZ].set(climb).at[TH].set(pitch).at[Q].set(q) \
-        .at[DE].set(elevator).at[NE].set(elevator).at[DP].set(throttle).at[NP].set(throttle) \
-        .at[CT].set(pitch).at[CQ].set(q).at[PL1].set(pitch).at[PL2].set(pitch)
+def _state(pilot, altitude, speed, pitch, elevator, throttle, climb=0.0, q=0.0):
+    """A flat state: the body at (altitude, speed, climb, pitch, q), controls held, cues true."""
+    f = jnp.asarray
+    body = RigidBody(distance=f(0.0), altitude=f(altitude), forward_speed=f(speed), climb_rate=f(climb),
+                     pitch=f(pitch), pitch_rate=f(q))
+    return pack(State(body=body, pilot=steady_pilot_state(pilot, f(elevator), f(throttle), f(pitch), f(q)),
+                      engines=EngineState(throttle=f(throttle)), monitors=Monitors(pitch_lag1=f(pitch),
+                                                                                    pitch_lag2=f(pitch))))
 
 
 def test_hydro_free_glide_conserves_energy(aircraft):
@@ -59,14 +65,14 @@ def test_hydro_free_glide_conserves_energy(aircraft):
         ac, tuple(jnp.asarray(v) for v in (0.0, 0.0, 1e15, 0.0, 0.0, 0.0, 0.0, 0.0)),
     )
     args = TakeoffArgs(aircraft=ac, points=hull_points(ac.hull), table=None, noise=sample_cue_noise(None, ac.pilot, 20.0), liftoff_time=jnp.asarray(0.0))
-    y0 = _state(500.0, 60.0, 0.05, 0.0, 0.0, climb=-2.0, q=0.01)
+    y0 = _state(ac.pilot, 500.0, 60.0, 0.05, 0.0, 0.0, climb=-2.0, q=0.01)
     sol = dfx.diffeqsolve(dfx.ODETerm(vector_field), dfx.Tsit5(), 0.0, 10.0, 0.01, y0, args=args,
                           stepsize_controller=dfx.PIDController(rtol=1e-10, atol=1e-10),
                           saveat=dfx.SaveAt(ts=jnp.linspace(0, 10, 21)), max_steps=100000)
     m, iy = ac.mass.mass, ac.mass.pitch_inertia
-    ys = sol.ys
-    energy = 0.5 * m * (ys[:, VX] ** 2 + ys[:, VZ] ** 2) + m * G * ys[:, H] + 0.5 * iy * ys[:, Q] ** 2
-    assert float(jnp.ptp(ys[:, H])) > 1.0  # the glide really moves
+    b = unpack(sol.ys).body
+    energy = 0.5 * m * (b.forward_speed**2 + b.climb_rate**2) + m * G * b.altitude + 0.5 * iy * b.pitch_rate**2
+    assert float(jnp.ptp(b.altitude)) > 1.0  # the glide really moves
     assert float(jnp.max(jnp.abs(energy / energy[0] - 1.0))) < 1e-8
 
 
@@ -79,7 +85,7 @@ def test_trimmed_level_flight_stays_trimmed(aircraft):
 
     def residual(z, _):
         theta, de, dp = z
-        f = forces(0.0, _state(2000.0, v, theta, de, dp), args)
+        f = forces(0.0, unpack(_state(ac.pilot, 2000.0, v, theta, de, dp)), args)
         w = ac.mass.mass * G
         return jnp.stack([f.forward / w, f.up / w - 1.0, f.moment / (w * 5.0)])
 
@@ -89,15 +95,16 @@ def test_trimmed_level_flight_stays_trimmed(aircraft):
     # keep the commanded elevator equal to the trim: command = 10·tanh(trim/10); invert
     ac = eqx.tree_at(lambda a: a.pilot.elevator_trim, ac, 10.0 * jnp.arctanh(z[1] / 10.0))
     args = eqx.tree_at(lambda a: a.aircraft, args, ac)
-    y0 = _state(2000.0, v, z[0], z[1], z[2]).at[CT].set(z[0])
-    assert float(jnp.max(jnp.abs(vector_field(0.0, y0, args)[2:6]))) < 1e-9
+    y0 = _state(ac.pilot, 2000.0, v, z[0], z[1], z[2])
+    rates = unpack(vector_field(0.0, y0, args)).body
+    assert max(abs(float(r)) for r in (rates.forward_speed, rates.climb_rate, rates.pitch, rates.pitch_rate)) < 1e-9
     sol = dfx.diffeqsolve(dfx.ODETerm(vector_field), dfx.Tsit5(), 0.0, 20.0, 0.01, y0, args=args,
                           stepsize_controller=dfx.PIDController(rtol=1e-9, atol=1e-11),
                           saveat=dfx.SaveAt(t1=True), max_steps=100000)
-    y1 = sol.ys[-1]
-    assert abs(float(y1[TH] - z[0])) < 1e-5
-    assert abs(float(y1[VZ])) < 1e-4
-    assert abs(float(y1[VX] - v)) < 1e-4
+    y1 = unpack(sol.ys[-1]).body
+    assert abs(float(y1.pitch - z[0])) < 1e-5
+    assert abs(float(y1.climb_rate)) < 1e-4
+    assert abs(float(y1.forward_speed - v)) < 1e-4
 
 
 def test_neuromuscular_frequency_response():
@@ -149,7 +156,7 @@ def test_speed_cue_noise_reaches_the_throttle(aircraft):
     positive V noise (the pilot sees more speed) lowers the throttle command; with K_V = 0 the
     command ignores it; the θ and q columns of a key's noise do not depend on the third."""
     from amphijax.pilot import CueNoise
-    from amphijax.simulate import initial_state
+    from amphijax.solve import initial_state
 
     base = eqx.tree_at(lambda a: a.pilot.dvarv, aircraft, jnp.asarray(0.05))
     n = sample_cue_noise(None, base.pilot, 20.0).values.shape[0]
@@ -159,8 +166,8 @@ def test_speed_cue_noise_reaches_the_throttle(aircraft):
         for v_noise in (0.0, 1.0):
             values = jnp.zeros((n, 3)).at[:, 2].set(v_noise)
             noise = CueNoise(values=values, rate=ac.pilot.cue_noise_rate)
-            y0, args = initial_state(ac, None, noise)
-            commands[kv, v_noise] = float(forces(10.0, y0, args).throttle_cmd)
+            state0, args = initial_state(ac, None, noise)
+            commands[kv, v_noise] = float(forces(10.0, state0, args).throttle_cmd)
     assert commands[0.0, 0.0] == commands[0.0, 1.0]
     assert commands[0.05, 1.0] < commands[0.05, 0.0]
     key_noise = sample_cue_noise(jax.random.key(3), base.pilot, 20.0).values
@@ -208,7 +215,7 @@ def test_reference_takeoff_reproduces_flight_test(reference_run):
     liftoff; n_y dips below 1 on the water and is near 1 after liftoff."""
     result, hist, ind = reference_run
     ft = flight_test()["flight_test"]
-    assert STATUS[int(result.status)] == "lifted off"
+    assert Status(int(result.status)) is Status.LIFTED_OFF
     for key in ("liftoff_time_s", "liftoff_velocity_mps", "liftoff_distance_m"):
         assert ind[key] == pytest.approx(ft[key], rel=0.03), key
     for key in ("screen_time_s", "screen_velocity_mps"):
@@ -225,9 +232,9 @@ def test_reference_takeoff_reproduces_flight_test(reference_run):
 def test_step_size_convergence(aircraft):
     """Tightening the tolerances tenfold moves the liftoff distance by less than 0.1 %."""
     table = rest_wave_table(aircraft)
-    run = eqx.filter_jit(lambda ac, o: simulate(ac, table=table, options=o).liftoff_distance)
-    a = float(run(aircraft, SolverOptions(rtol=1e-7, atol=1e-9, history_dt=0.0)))
-    b = float(run(aircraft, SolverOptions(rtol=1e-8, atol=1e-10, history_dt=0.0)))
+    run = eqx.filter_jit(lambda ac, o: simulate(ac, table=table, accuracy=o).liftoff_distance)
+    a = float(run(aircraft, Accuracy(rtol=1e-7, atol=1e-9)))
+    b = float(run(aircraft, Accuracy(rtol=1e-8, atol=1e-10)))
     assert abs(a - b) / b < 1e-3
 
 
@@ -235,7 +242,7 @@ def test_half_thrust_reports_no_liftoff(aircraft):
     """A design with half the installed thrust cannot get over the hump: 'no liftoff'."""
     weak = eqx.tree_at(lambda a: a.propulsion.thrust_scale, aircraft, aircraft.propulsion.thrust_scale * 0.5)
     r = eqx.filter_jit(simulate)(weak)
-    assert int(r.status) == NO_LIFTOFF
+    assert int(r.status) == Status.NO_LIFTOFF
     assert float(r.max_speed) < 45.0
 
 
@@ -246,14 +253,13 @@ def test_draft_smoothing_bias_on_liftoff_distance(aircraft):
     import dataclasses
 
     table = rest_wave_table(aircraft)
-    opts = SolverOptions(history_dt=0.0)
     hull = aircraft.hull
     sharp = eqx.tree_at(lambda a: a.hull, aircraft, dataclasses.replace(hull, draft_smoothing=5e-4))
     soft = eqx.tree_at(lambda a: a.hull, aircraft, dataclasses.replace(hull, draft_kernel="softplus"))
-    run = eqx.filter_jit(lambda ac: simulate(ac, table=table, options=opts))
+    run = eqx.filter_jit(lambda ac: simulate(ac, table=table))
     a, b, c = run(aircraft), run(sharp), run(soft)
     assert hull.draft_kernel == "ramp"
-    assert all(int(r.status) == LIFTED_OFF for r in (a, b, c))
+    assert all(int(r.status) == Status.LIFTED_OFF for r in (a, b, c))
     bias = abs(float(a.liftoff_distance) - float(b.liftoff_distance)) / float(b.liftoff_distance)
     assert bias < 1e-3, bias
     kernels = abs(float(a.liftoff_distance) / float(c.liftoff_distance) - 1.0)

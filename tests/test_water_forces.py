@@ -21,7 +21,7 @@ from amphijax.constants import G, NU_WATER, RHO_WATER  # noqa: E402
 from amphijax.hull import afterbody_surface, flotation, hydrostatics, wetted_lengths  # noqa: E402
 from amphijax.hydro import damping, friction, planing, spray  # noqa: E402
 from amphijax.hydro.forces import water_forces  # noqa: E402
-from amphijax.simulate import rest_wave_table  # noqa: E402
+from amphijax.solve import rest_wave_table  # noqa: E402
 
 RTOL = 1e-5
 FD_STEP = 1e-6  # relative to each variable's scale
@@ -483,8 +483,33 @@ def test_waterline_length_is_exact_for_a_straight_keel_and_continuous():
     assert float(waterline_length(x, -1.0 - 0.0 * x)) == 0.0
     assert abs(float(waterline_length(x, 1.0 + 0.0 * x)) - 10.0) < 1e-12
     aircraft = load_aircraft("ag600-class")
-    view = DesignView(["cg_z_m"])
+    view = DesignView(["mass.cg_z_m"])
     v0 = float(view.values(aircraft)[0])
     length = jax.jit(jax.vmap(lambda v: rest_wave_table(view.apply(aircraft, v[None])).length))
     lengths = np.asarray(length(jnp.asarray(v0 + np.arange(0.30, 0.34, 0.001))))
     assert np.max(np.abs(np.diff(lengths))) < 1e-3, np.diff(lengths)
+
+
+def test_afterbody_surface_follows_the_quadrature_of_its_points(ac, rest, table):
+    """Regression (the house issue): with 32 sections per body and the afterbody friction on,
+    the afterbody surface took its split from the hull's 48 and counted forebody sections as
+    afterbody (79.6 m² instead of 44.0 m² at rest). The split now travels with the points: a
+    32-point quadrature gives the afterbody's own area, within 1e-3 of the 48-point one, and the
+    same whether the points are passed in or built from the hull."""
+    import dataclasses
+
+    from amphijax.hull import hull_points
+
+    m = ac.mass
+    hull32 = dataclasses.replace(ac.hull, quadrature_points=32)
+    a48 = afterbody_surface(ac.hull, m.cg_x, m.cg_z, rest.altitude, rest.pitch)
+    own = afterbody_surface(hull32, m.cg_x, m.cg_z, rest.altitude, rest.pitch)
+    passed = afterbody_surface(ac.hull, m.cg_x, m.cg_z, rest.altitude, rest.pitch, points=hull_points(hull32))
+    assert float(passed.area) == float(own.area)
+    assert abs(float(own.area) / float(a48.area) - 1.0) < 1e-3
+    assert 30.0 < float(a48.area) < 60.0
+    # and in the full water forces of an aircraft whose hull has 32 sections
+    on32 = eqx.tree_at(lambda a: a.hull, _with_afterbody_friction(ac), hull32)
+    f32 = _wf(on32, table, rest.altitude, rest.pitch, 8.1)
+    f48 = _wf(_with_afterbody_friction(ac), table, rest.altitude, rest.pitch, 8.1)
+    assert abs(float(f32.afterbody_friction) / float(f48.afterbody_friction) - 1.0) < 2e-3

@@ -6,6 +6,7 @@ from ._common import setup_jax
 
 
 def cmd_hydrostatics(args):
+    """Run the command; returns the exit code (1 if the flotation did not converge)."""
     jax = setup_jax()
     import numpy as np
 

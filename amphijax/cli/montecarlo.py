@@ -9,6 +9,7 @@ from pathlib import Path
 import numpy as np
 
 from ..montecarlo import SEA_STATES
+from ..status import Status
 from ._common import fail, int_at_least, setup_jax
 
 
@@ -28,7 +29,8 @@ def _dvarv(text):
     except ValueError:
         raise argparse.ArgumentTypeError(f"--dvarv must be a number, got {text!r}") from None
     if not math.isfinite(x) or not 0.0 <= x <= 1.0:
-        raise argparse.ArgumentTypeError(f"--dvarv must lie in [0, 1] (a variance; the aircraft file's range), got {text!r}")
+        raise argparse.ArgumentTypeError(
+            f"--dvarv must lie in [0, 1] (a variance; the aircraft file's range), got {text!r}")
     return x
 
 
@@ -80,7 +82,9 @@ def add_parser(subparsers):
                    help="samples for the gradient of the mean liftoff distance (default min(N, 32); 0: none)")
     m.add_argument("--design", default=None,
                    help="comma-separated design parameters for the gradient (default: the sensitivity set)")
-    m.add_argument("--rtol", type=_rtol, default=None, help="adaptive solve at this relative tolerance (default: amphijax.sweep.SWEEP_ACCURACY, constant steps at the noise knots on the water, 1e-3 in the climb)")
+    m.add_argument("--rtol", type=_rtol, default=None,
+                   help="adaptive solve at this relative tolerance (default: amphijax.sweep.SWEEP_ACCURACY, "
+                        "constant steps at the noise knots on the water, 1e-3 in the climb)")
     m.add_argument("--lanes", type=_positive_int("--lanes"), default=None,
                    help="takeoffs per compiled call (default 64); results depend on it in the last bits only")
     m.add_argument("--json", action="store_true", help="print one JSON object")
@@ -115,6 +119,7 @@ def _distributed(args):
 
 
 def cmd_montecarlo(args):
+    """Run the command; returns the exit code (1 if no sample lifted off, 2 on bad input)."""
     setup_jax()
     err = _distributed(args)
     if err:
@@ -160,7 +165,7 @@ def cmd_montecarlo(args):
         np.savetxt(out / "samples.csv", data, delimiter=",", header=",".join(cols), comments="",
                    fmt=["%d", "%d"] + ["%.17g"] * len(INDICATORS) + ["%d"])  # round-trips float64
         (out / "montecarlo.json").write_text(json.dumps(summary, indent=2))
-    ok_fraction = summary["status_fractions"]["lifted off"]
+    ok_fraction = summary["status_fractions"][Status.LIFTED_OFF.label]
     if args.json:
         print(json.dumps(summary))
         return 0 if ok_fraction > 0 else 1

@@ -8,6 +8,7 @@ from ._common import setup_jax
 
 
 def cmd_planing(args):
+    """Run the command; returns the exit code (1 if the equilibrium did not converge)."""
     setup_jax()
     import jax
     import jax.numpy as jnp

@@ -7,8 +7,8 @@ from ._common import setup_jax
 
 
 def cmd_sensitivity(args):
+    """Run the command; returns the exit code (1 unless the takeoff lifted off)."""
     setup_jax()
-    import numpy as np
 
     from ..aircraft import load_aircraft
     from ..sensitivity import QUANTITIES, design_jacobian, finite_difference_jacobian

@@ -1,18 +1,18 @@
 """All water forces on the hull, in the earth frame, and their moment about the CG.
 
 Paper Eqs. (1)-(18) and (22): buoyancy by sections, planing lift with wave rise, bow and
-deadrise corrections, resistance R_w = (1 + k)R_f + R_wa + R_s + L_w tan τ (MODEL.md part 1)
+deadrise corrections, resistance R_w = (1 + k)R_f + R_wa + R_s + L_w tan τ (docs/equations.md part 1)
 and, optionally (not in the paper), the friction of the wetted afterbody; centre of pressure,
 hydrodynamic pitch damping. Forces act at body points and are rotated with the attitude, so the
-moment is exact for any pitch (MODEL.md Eq. 22, exact form).
+moment is exact for any pitch (docs/equations.md Eq. 22, exact form).
 """
 
 import equinox as eqx
 import jax
 import jax.numpy as jnp
 import numpy as np
-from jaxtyping import Array, Float
 
+from ..array_types import Array, Float, Scalar
 from ..constants import G, NU_WATER, RHO_WATER
 from ..parameters import param
 from ..hull import (Hull, HullPoints, afterbody_surface, hull_points, hydrostatics, point_height, point_horizontal,
@@ -24,7 +24,6 @@ from .planing import bow_corrected_trim, lift_coefficient, pressure_centre_ratio
 from .spray import whisker_spray_resistance
 from .wave import michell_wave_resistance
 
-Scalar = Float[Array, ""]
 
 
 class HydroCoefficients(eqx.Module):
@@ -181,7 +180,10 @@ def water_forces(
     )
     pressure = lift * jnp.tan(wl.trim) if coeffs.pressure_drag else jnp.zeros_like(lift)
     spray = whisker_spray_resistance(speed, lam, wl.trim, beta, beam, rho=rho, nu=nu)
-    wave = coeffs.wave_factor * table.resistance(speed, hs.volume, rho=rho, g=g) if (coeffs.wave_resistance and table is not None) else jnp.zeros_like(lift)
+    if coeffs.wave_resistance and table is not None:
+        wave = coeffs.wave_factor * table.resistance(speed, hs.volume, rho=rho, g=g)
+    else:
+        wave = jnp.zeros_like(lift)
     # centre of pressure on the keel, l_p forward of the step (Eq. 16)
     zk = p.step_keel_z
     xp = hull.step_x + pressure_centre_ratio(lam, cv) * lam * beam
@@ -202,7 +204,8 @@ def water_forces(
         aft_friction = aft_moment = jnp.zeros_like(lift)
     f_fwd = -friction * jnp.cos(wl.trim)
     f_up = -friction * jnp.sin(wl.trim)
-    damping = hydrodynamic_pitch_damping(speed, lam * beam * beam, lam * beam, pitch_rate, coeffs.pitch_damping, rho=rho)
+    damping = hydrodynamic_pitch_damping(speed, lam * beam * beam, lam * beam, pitch_rate, coeffs.pitch_damping,
+                                         rho=rho)
     moment = (
         hs.buoyancy_moment
         + lift * dx_p + drag_at_p * dz_p  # aft force −D at height dz: −(−D)·dz

@@ -11,7 +11,7 @@ REYNOLDS_FLOOR = 1e5  # smooth lower bound on Re, keeps log10(Re) − 2 away fro
 def ittc57_friction_coefficient(reynolds):
     """ITTC-1957 model-ship correlation line, C_f = 0.075 / (log10 Re − 2)² (paper Eq. 12).
 
-    Re is floored smoothly at 1e5 (MODEL.md Eq. 12 pitfall): the line is singular at Re = 100.
+    Re is floored smoothly at 1e5 (docs/equations.md Eq. 12 pitfall): the line is singular at Re = 100.
     """
     re = REYNOLDS_FLOOR + soft_relu(reynolds - REYNOLDS_FLOOR, 0.05 * REYNOLDS_FLOOR)
     return 0.075 / (jnp.log10(re) - 2.0) ** 2

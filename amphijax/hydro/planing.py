@@ -22,7 +22,7 @@ def wave_rise(mean_ratio):
     """Running wetted length-beam ratio λ1 from the calm-water λ (paper Eq. 5, as reconstructed).
 
     λ1 = 1.60 λ − 0.30 λ² for λ ≤ 1 and λ + 0.30 above: the branches meet with equal value and
-    slope at λ = 1, so the law is C¹ (MODEL.md Eq. 5, [REC]). Both branches are finite everywhere,
+    slope at λ = 1, so the law is C¹ (docs/equations.md Eq. 5, [REC]). Both branches are finite everywhere,
     so a plain ``where`` is safe for gradients.
     """
     lam = mean_ratio
@@ -30,7 +30,7 @@ def wave_rise(mean_ratio):
 
 
 def bow_corrected_trim(trim, wetted_keel_length, straight_keel_length, k_bow):
-    """Trim corrected for a curved bow, paper Eq. (8) as reconstructed in MODEL.md.
+    """Trim corrected for a curved bow, paper Eq. (8) as reconstructed in docs/equations.md.
 
     θ_b = θ + k_b·(L_s − L_b)/L_s when the keel/water intersection lies on the curved bow
     (L_s > L_b), smoothed with a 1 cm softplus. ``k_bow`` [rad]; lengths [m].
@@ -44,7 +44,7 @@ def lift_coefficient(mean_ratio, trim, deadrise, beam_froude, *, hydrostatic_ter
 
     C_L0 = τ^1.1 (0.0120 λ^0.5 [+ 0.0055 λ^2.5 / C_v²]) and C_Lβ = C_L0 − 0.0065 β C_L0^0.6,
     τ and β in degrees (Savitsky 1964, Eqs. 14 and 15; paper Eqs. 4, 9, 10). amphijax's takeoff
-    counts buoyancy by sections, so it drops the hydrostatic 0.0055 term (MODEL.md part 1);
+    counts buoyancy by sections, so it drops the hydrostatic 0.0055 term (docs/equations.md part 1);
     ``hydrostatic_term=True`` keeps it for the steady prismatic equilibrium.
     Arguments: λ [-], trim [rad], deadrise [rad], beam Froude number C_v [-].
     """

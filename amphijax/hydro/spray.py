@@ -11,7 +11,7 @@ def whisker_spray_resistance(speed, mean_ratio, trim, deadrise, beam, *, rho, nu
     """Spray resistance R_s = ½ρ V² A_s C_fs of the whisker-spray area [N].
 
     Savitsky, DeLorme & Datla (2007), "Inclusion of whisker spray drag in performance
-    prediction method for high-speed planing hulls", Marine Technology 44(1), as in MODEL.md
+    prediction method for high-speed planing hulls", Marine Technology 44(1), as in docs/equations.md
     Eq. 15: α = atan(π tan τ / (2 tan β)), θ_ws = 2α / cos β, A_s = B² cos θ_ws / (4 sin 2α cos β),
     spray length L_ws = B / (4 sin 2α cos β). One smooth friction law (ITTC-1957 on Re_s) replaces
     the laminar/turbulent switch. The area fades with tanh(λ/0.1) so that the spray vanishes at

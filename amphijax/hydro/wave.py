@@ -113,8 +113,8 @@ def _clamped_michell(x, z, y, speed, rho, g, n_angle, lambda_span, close_ends, m
 
 
 def michell_wave_resistance(
-    x: Float[Array, "nx"],
-    z: Float[Array, "nz"],
+    x: Float[Array, " nx"],
+    z: Float[Array, " nz"],
     half_breadth: Float[Array, "nx nz"],
     speed: Float[Array, ""],
     *,
@@ -150,8 +150,8 @@ def michell_wave_resistance(
 
 
 def wave_resistance_coefficient(
-    x: Float[Array, "nx"],
-    z: Float[Array, "nz"],
+    x: Float[Array, " nx"],
+    z: Float[Array, " nz"],
     half_breadth: Float[Array, "nx nz"],
     speed: Float[Array, ""],
     wetted_area: Float[Array, ""],

@@ -18,14 +18,14 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 import amphijax
-from amphijax.cli import run_takeoff
 from amphijax.indicators import flight_test
 from amphijax.plotting import takeoff_figure
 
 SMOKE = os.environ.get("AMPHIJAX_SMOKE") == "1"
 ac = amphijax.load_aircraft("ag600-class")
-result, hist, ind = run_takeoff(ac)
-print(amphijax.STATUS[int(result.status)])
+run = amphijax.takeoff(ac)
+hist, ind = run.history, run.indicators
+print(run.status.label)
 print({k: round(v, 3) for k, v in ind.items()})
 
 # %% [markdown]

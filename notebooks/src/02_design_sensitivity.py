@@ -19,15 +19,15 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 import amphijax
-from amphijax import SolverOptions, simulate
+from amphijax import Accuracy, simulate
 from amphijax.design import DesignView
 from amphijax.sensitivity import QUANTITIES, design_jacobian, finite_difference_jacobian
 
 SMOKE = os.environ.get("AMPHIJAX_SMOKE") == "1"
 ac = amphijax.load_aircraft("ag600-class")
-opts = SolverOptions(history_dt=0.0) if SMOKE else SolverOptions(rtol=1e-10, atol=1e-12, history_dt=0.0)
-view, v0, values, jac, status = design_jacobian(ac, options=opts)
-print(amphijax.STATUS[status], dict(zip([q for q, _ in QUANTITIES], np.round(values, 2))))
+accuracy = Accuracy() if SMOKE else Accuracy(rtol=1e-10, atol=1e-12)
+view, v0, values, jac, status = design_jacobian(ac, accuracy=accuracy)
+print(amphijax.Status(status).label, dict(zip([q for q, _ in QUANTITIES], np.round(values, 2))))
 
 # %% [markdown]
 # ## Tornado: normalised elasticities ∂ln q / ∂ln p
@@ -52,9 +52,9 @@ for j, n in enumerate(view.names):
 # ## Check against central finite differences (float64)
 
 # %%
-names = ("step_position_m", "cg_x_m") if SMOKE else view.names
+names = ("hull.step_x_m", "mass.cg_x_m") if SMOKE else view.names
 sub = DesignView(names)
-fd = finite_difference_jacobian(ac, sub, np.asarray(sub.values(ac)), options=opts)
+fd = finite_difference_jacobian(ac, sub, np.asarray(sub.values(ac)), accuracy=accuracy)
 for j, n in enumerate(names):
     k = view.names.index(n)
     err = np.abs(jac[:, k] - fd[:, j]) / np.abs(fd[:, j])
@@ -65,7 +65,7 @@ for j, n in enumerate(names):
 
 # %%
 n = 3 if SMOKE else 9
-plane = DesignView(("step_position_m", "cg_x_m"))
+plane = DesignView(("hull.step_x_m", "mass.cg_x_m"))
 p0 = np.asarray(plane.values(ac))
 steps = p0[0] + np.linspace(-0.3, 0.3, n)
 cgs = p0[1] + np.linspace(-0.3, 0.3, n)
@@ -73,7 +73,7 @@ grid = jnp.asarray(np.stack(np.meshgrid(steps, cgs, indexing="xy"), -1).reshape(
 
 
 def distance(v):
-    return simulate(plane.apply(ac, v), options=SolverOptions(history_dt=0.0)).liftoff_distance
+    return simulate(plane.apply(ac, v)).liftoff_distance
 
 
 vals, grads = eqx.filter_jit(jax.vmap(jax.value_and_grad(distance)))(grid)

@@ -28,6 +28,7 @@ import numpy as np
 
 import amphijax
 from amphijax.montecarlo import SEA_STATES, run_montecarlo
+from amphijax.status import LABELS, Status
 
 SMOKE = os.environ.get("AMPHIJAX_SMOKE") == "1"
 N = 48 if SMOKE else 1000
@@ -125,7 +126,7 @@ for k, name in enumerate(VARIANTS):
     dv, p, lo, hi = [], [], [], []
     for c in STATES:
         st = np.asarray(runs[name, c].samples.status)
-        n_p = int(np.sum(st == amphijax.STATUS.index("porpoising")))
+        n_p = int(np.sum(st == Status.PORPOISING))
         a, b = wilson(n_p, st.size)
         dv.append(SEA_STATES[c][3])
         p.append(n_p / st.size)
@@ -153,7 +154,7 @@ fig, axes = plt.subplots(1, len(VARIANTS), figsize=(13, 4), sharey=True)
 for ax, name in zip(axes, VARIANTS):
     print(name)
     bottom = np.zeros(len(STATES))
-    for i, text in enumerate(amphijax.STATUS):
+    for i, text in enumerate(LABELS):
         frac = np.array([runs[name, c].summary["status_fractions"][text] for c in STATES])
         if frac.any():
             ax.bar(np.arange(len(STATES)), 100 * frac, bottom=100 * bottom, label=text, color=f"C{i}")

@@ -23,7 +23,6 @@ sys.path.insert(0, str(Path.cwd().parent / "optimise"))
 import hull_cg  # noqa: E402
 
 import amphijax  # noqa: E402
-from amphijax.cli import run_takeoff  # noqa: E402
 
 SMOKE = os.environ.get("AMPHIJAX_SMOKE") == "1"
 ac = amphijax.load_aircraft("ag600-class")
@@ -45,8 +44,9 @@ plt.show()
 
 # %%
 final = problem.view.apply(ac, jnp.asarray(design))
-_, h0, i0 = run_takeoff(ac)
-_, h1, i1 = run_takeoff(final)
+before, after = amphijax.takeoff(ac), amphijax.takeoff(final)
+h0, i0 = before.history, before.indicators
+h1, i1 = after.history, after.indicators
 fig, axes = plt.subplots(1, 3, figsize=(15, 4))
 for h, label in ((h0, "reference"), (h1, "optimised")):
     axes[0].plot(h["time"], h["speed"], label=label)

@@ -18,14 +18,13 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 import amphijax
-from amphijax.cli import run_takeoff
 from amphijax.constants import G, NU_WATER, RHO_WATER
 from amphijax.indicators import INDICATORS, flight_test
 from amphijax.steady import PlaningCase, solve_planing
 
 SMOKE = os.environ.get("AMPHIJAX_SMOKE") == "1"
 ac = amphijax.load_aircraft("ag600-class")
-result, hist, ind = run_takeoff(ac)
+ind = amphijax.takeoff(ac).indicators
 ref = flight_test()
 ft, ps = ref["flight_test"], ref["paper_simulation"]
 rows = []
