@@ -27,7 +27,8 @@ def test_thrust_limits(prop):
     assert float(engine_thrust(prop, 0.7, v)) == pytest.approx(n_s * 0.7 * power / v, rel=1e-6)
     assert float(engine_thrust(prop, 1.0, v_star)) == pytest.approx(n_s * t_static / np.sqrt(2.0), rel=1e-12)
     v = np.linspace(0.1, 80.0, 40)
-    np.testing.assert_allclose(np.asarray(engine_thrust(prop, 0.5, v)), 0.5 * n_s * power / np.sqrt(v**2 + v_star**2), rtol=1e-12)
+    expected = 0.5 * n_s * power / np.sqrt(v**2 + v_star**2)
+    np.testing.assert_allclose(np.asarray(engine_thrust(prop, 0.5, v)), expected, rtol=1e-12)
 
 
 def test_thrust_falls_with_speed_and_scales_with_throttle(prop):

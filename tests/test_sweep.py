@@ -200,7 +200,8 @@ def test_cli_bad_options_exit_2(argv, capsys):
 def test_cli_bad_values_after_parsing_exit_2(capsys, tmp_path):
     f = tmp_path / "file"
     f.write_text("x")
-    for extra, msg in ((["--design", "mass.cg_x_m,wingspan"], "unknown design parameter"), (["--out", str(f)], "not a directory"),
+    for extra, msg in ((["--design", "mass.cg_x_m,wingspan"], "unknown design parameter"),
+                       (["--out", str(f)], "not a directory"),
                        (["--coordinator", "localhost"], "go together")):
         args = _parser().parse_args(["montecarlo", "--samples", "4", "--dvarv", "0.05"] + extra)
         assert cmd_montecarlo(args) == 2
@@ -211,7 +212,8 @@ def test_cli_bad_values_after_parsing_exit_2(capsys, tmp_path):
 def test_cli_montecarlo_json_and_files(tmp_path, capsys):
     out = tmp_path / "mc"
     args = _parser().parse_args(["montecarlo", "--samples", "12", "--sea-state", "4", "--seed", "3", "--json",
-                                 "--out", str(out), "--gradient-samples", "4", "--design", "mass.cg_x_m,pilot.pitch_gain"])
+                                 "--out", str(out), "--gradient-samples", "4",
+                                 "--design", "mass.cg_x_m,pilot.pitch_gain"])
     assert cmd_montecarlo(args) == 0
     s = json.loads(capsys.readouterr().out.strip().splitlines()[-1])
     assert s["samples"] == 12 and s["dvarv"] == DVARV and s["sea_state"]["code"] == 4

@@ -64,7 +64,8 @@ def test_hydro_free_glide_conserves_energy(aircraft):
                    a.aero.moment_slope, a.aero.moment_elevator, a.aero.moment_pitch_rate, a.hydro.pitch_damping),
         ac, tuple(jnp.asarray(v) for v in (0.0, 0.0, 1e15, 0.0, 0.0, 0.0, 0.0, 0.0)),
     )
-    args = TakeoffArgs(aircraft=ac, points=hull_points(ac.hull), table=None, noise=sample_cue_noise(None, ac.pilot, 20.0), liftoff_time=jnp.asarray(0.0))
+    args = TakeoffArgs(aircraft=ac, points=hull_points(ac.hull), table=None,
+                       noise=sample_cue_noise(None, ac.pilot, 20.0), liftoff_time=jnp.asarray(0.0))
     y0 = _state(ac.pilot, 500.0, 60.0, 0.05, 0.0, 0.0, climb=-2.0, q=0.01)
     sol = dfx.diffeqsolve(dfx.ODETerm(vector_field), dfx.Tsit5(), 0.0, 10.0, 0.01, y0, args=args,
                           stepsize_controller=dfx.PIDController(rtol=1e-10, atol=1e-10),
@@ -80,7 +81,8 @@ def test_trimmed_level_flight_stays_trimmed(aircraft):
     """Trim at 70 m/s and 2000 m (out of ground effect), then hold the controls for 20 s: the
     aircraft stays on its trimmed state (pitch within 1e-5 rad, climb rate within 1e-4 m/s)."""
     ac = _airborne(aircraft, 2000.0)
-    args = TakeoffArgs(aircraft=ac, points=hull_points(ac.hull), table=None, noise=sample_cue_noise(None, ac.pilot, 30.0), liftoff_time=jnp.asarray(0.0))
+    args = TakeoffArgs(aircraft=ac, points=hull_points(ac.hull), table=None,
+                       noise=sample_cue_noise(None, ac.pilot, 30.0), liftoff_time=jnp.asarray(0.0))
     v = 70.0
 
     def residual(z, _):
@@ -172,7 +174,8 @@ def test_speed_cue_noise_reaches_the_throttle(aircraft):
     assert commands[0.05, 1.0] < commands[0.05, 0.0]
     key_noise = sample_cue_noise(jax.random.key(3), base.pilot, 20.0).values
     assert key_noise.shape == (n, 3)
-    np.testing.assert_array_equal(np.asarray(key_noise[:, :2]), np.asarray(jax.random.normal(jax.random.key(3), (n, 2))))
+    expected = np.asarray(jax.random.normal(jax.random.key(3), (n, 2)))
+    np.testing.assert_array_equal(np.asarray(key_noise[:, :2]), expected)
 
 
 def test_load_factor_axes():
@@ -203,7 +206,8 @@ def test_load_factors_are_the_accelerations(reference_run):
     water = (t > 1.0) & (t < ind["liftoff_time_s"] - 1.0)
     np.testing.assert_allclose(dv[water], G * (hist["nx_flight_path"] - np.sin(gamma))[water], atol=0.02)
     alpha = hist["pitch"] - gamma
-    np.testing.assert_allclose(hist["nx"], hist["nx_flight_path"] * np.cos(alpha) + hist["ny_flight_path"] * np.sin(alpha), atol=1e-12)
+    rotated = hist["nx_flight_path"] * np.cos(alpha) + hist["ny_flight_path"] * np.sin(alpha)
+    np.testing.assert_allclose(hist["nx"], rotated, atol=1e-12)
 
 
 def test_reference_takeoff_reproduces_flight_test(reference_run):

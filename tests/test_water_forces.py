@@ -419,7 +419,8 @@ def test_lift_coefficient_matches_savitsky():
 def test_deadrise_lowers_lift():
     """Savitsky's deadrise correction: at the same λ, τ and C_v, C_Lβ falls as β grows."""
     for lam, tau in ((0.5, 3.0), (2.0, 5.0), (4.0, 10.0)):
-        cls = [float(planing.lift_coefficient(lam, np.radians(tau), np.radians(b), 3.0)) for b in (0.0, 10.0, 20.0, 30.0)]
+        cls = [float(planing.lift_coefficient(lam, np.radians(tau), np.radians(b), 3.0))
+               for b in (0.0, 10.0, 20.0, 30.0)]
         assert cls[0] > cls[1] > cls[2] > cls[3] >= 0.0, cls
 
 
@@ -429,7 +430,8 @@ def test_lift_grows_with_trim_and_lambda():
     lams = np.linspace(0.2, 4.0, 39)
     for hydro in (False, True):
         ct = np.asarray(jax.vmap(lambda t: planing.lift_coefficient(2.0, t, B_REF, 4.0, hydrostatic_term=hydro))(taus))
-        cl = np.asarray(jax.vmap(lambda x: planing.lift_coefficient(x, np.radians(6.0), B_REF, 4.0, hydrostatic_term=hydro))(lams))
+        cl = np.asarray(jax.vmap(
+            lambda x: planing.lift_coefficient(x, np.radians(6.0), B_REF, 4.0, hydrostatic_term=hydro))(lams))
         assert np.all(np.diff(ct) > 0.0) and np.all(np.diff(cl) > 0.0)
 
 
@@ -438,7 +440,8 @@ def test_planing_lift_grows_with_speed(ac, rest, table):
     while the buoyancy does not depend on speed."""
     m = ac.mass
     speeds = jnp.linspace(2.0, 50.0, 25)
-    w = jax.jit(jax.vmap(lambda v: water_forces(ac.hull, ac.hydro, table, m.cg_x, m.cg_z, rest.altitude + 0.5, np.radians(6.0), v, 0.0, 0.0)))(speeds)
+    w = jax.jit(jax.vmap(lambda v: water_forces(ac.hull, ac.hydro, table, m.cg_x, m.cg_z, rest.altitude + 0.5,
+                                                np.radians(6.0), v, 0.0, 0.0)))(speeds)
     lift = np.asarray(w.planing_lift)
     assert np.all(np.diff(lift) > 0.0)
     assert np.ptp(np.asarray(w.buoyancy)) < 1e-9 * float(w.buoyancy[0])

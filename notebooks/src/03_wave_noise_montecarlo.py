@@ -62,7 +62,8 @@ for label, aircraft in VARIANTS.items():
 
 # %%
 fig, axes = plt.subplots(1, 2, figsize=(13, 4.5))
-for ax, (attr, label) in zip(axes, (("liftoff_distance", "liftoff distance [m]"), ("liftoff_time", "liftoff time [s]"))):
+panels = (("liftoff_distance", "liftoff distance [m]"), ("liftoff_time", "liftoff time [s]"))
+for ax, (attr, label) in zip(axes, panels):
     for k, name in enumerate(VARIANTS):
         data = [np.asarray(getattr(runs[name, c].samples, attr))[runs[name, c].samples.ok] for c in STATES]
         pos = np.arange(len(STATES)) + (k - 0.5) * 0.35

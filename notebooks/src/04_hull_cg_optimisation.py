@@ -14,7 +14,6 @@ from pathlib import Path
 import jax
 
 jax.config.update("jax_enable_x64", True)
-import equinox as eqx
 import jax.numpy as jnp
 import matplotlib.pyplot as plt
 import numpy as np

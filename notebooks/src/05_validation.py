@@ -40,7 +40,8 @@ amph = [r[5] for r in rows]
 paper = [100 * (r[3] - r[2]) / r[2] for r in rows]
 y = np.arange(len(rows))
 ax.barh(y - 0.2, paper, 0.4, label="paper's simulation")
-ax.barh(y + 0.2, amph, 0.4, color=["C2" if r[6] == "fitted" else "C3" for r in rows], label="amphijax (green fitted, red predicted)")
+ax.barh(y + 0.2, amph, 0.4, color=["C2" if r[6] == "fitted" else "C3" for r in rows],
+        label="amphijax (green fitted, red predicted)")
 ax.axvline(-10, color="k", ls=":")
 ax.axvline(10, color="k", ls=":")
 ax.set_yticks(y, labels, fontsize=8)
