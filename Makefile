@@ -27,7 +27,7 @@ lint: $(STAMP)
 
 # the whole suite: lint, every test, the notebooks top to bottom in smoke mode (nbmake)
 test: lint
-	AMPHIJAX_SMOKE=1 $(BIN)/python -m pytest -n 2 --dist loadgroup --nbmake --nbmake-timeout=600 tests notebooks
+	AMPHIJAX_SMOKE=1 $(BIN)/python -m pytest -n 2 --nbmake --nbmake-timeout=600 notebooks tests
 
 # the edit loop: lint and the tests not marked slow (about 2 minutes on 2 cores)
 check: lint

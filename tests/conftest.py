@@ -31,3 +31,11 @@ def reference_takeoff(reference_aircraft):
     from amphijax import takeoff
 
     return takeoff(reference_aircraft)
+
+
+# Hypothesis: the full 300 examples in CI (CI=true), fewer in the edit loop.
+from hypothesis import settings  # noqa: E402
+
+settings.register_profile("ci", max_examples=300)
+settings.register_profile("dev", max_examples=40)
+settings.load_profile("ci" if os.environ.get("CI") else "dev")

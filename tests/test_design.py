@@ -64,6 +64,7 @@ def eqx_leaf_count(ac):
     return len(jax.tree_util.tree_leaves(eqx.filter(ac, eqx.is_inexact_array)))
 
 
+@pytest.mark.slow
 def test_design_gradients_match_finite_differences(aircraft):
     """Reverse-mode AD through the takeoff (events included) against central differences in
     float64, for every default design parameter and all three quantities: ≤ 1e-4 relative."""

@@ -17,6 +17,8 @@ import pytest
 import amphijax
 from amphijax.montecarlo import run_montecarlo
 
+pytestmark = pytest.mark.slow  # takeoffs in batches: left out of `make check`
+
 
 def _free_port():
     with socket.socket() as s:
@@ -30,6 +32,9 @@ def _last_json(text):
 
 
 def test_two_processes_over_loopback(tmp_path):
+    # the single-process run first: its compiled block lands in the persistent compilation cache,
+    # where the two processes find it (the same single-device program)
+    single = run_montecarlo(amphijax.load_aircraft("ag600-class"), 8, 0.05, seed=5, lanes=4, gradient_samples=0)
     port = _free_port()
     env = {k: v for k, v in os.environ.items() if k != "XLA_FLAGS"}
     env["EQX_ON_ERROR"] = "nan"
@@ -55,7 +60,6 @@ def test_two_processes_over_loopback(tmp_path):
     assert a == b  # every process has the whole result
     assert (tmp_path / "p0" / "samples.csv").exists() and not (tmp_path / "p1").exists()  # process 0 writes
     # bit for bit the single-process run (this process: 2 local devices)
-    single = run_montecarlo(amphijax.load_aircraft("ag600-class"), 8, 0.05, seed=5, lanes=4, gradient_samples=0)
     csv = np.loadtxt(tmp_path / "p0" / "samples.csv", delimiter=",", skiprows=1)
     s = single.samples
     assert np.array_equal(csv[:, 1], s.status)

@@ -1,14 +1,14 @@
 """Robustness: any aircraft, valid or not, gives a clear error or an honest status.
 
 Hypothesis samples the reference aircraft's parameters inside and beyond their valid ranges
-(300 examples, derandomised so CI is reproducible). Each must either fail validation with an
+(300 examples in CI, 40 elsewhere: the profiles of conftest.py; derandomised so CI is
+reproducible). Each must either fail validation with an
 InputError before tracing, or simulate to a Status with finite indicators; never
 another exception and never NaN under 'lifted off'.
 """
 
 import copy
 
-import equinox as eqx
 import jax.random as jr
 import numpy as np
 import pytest
@@ -21,7 +21,8 @@ from amphijax.status import LABELS, Status
 from amphijax.validation import InputError
 
 _, REFERENCE = read_aircraft_document("ag600-class")
-RUN = eqx.filter_jit(lambda ac, key: simulate(ac, key=key))
+def RUN(ac, key):  # noqa: N802 - the jitted library call, shared with the other tests' programs
+    return simulate(ac, key=key)
 
 # (section, key, valid range, beyond range): most draws are valid designs, some are not
 FIELDS = [
@@ -58,8 +59,8 @@ def documents(draw):
     return doc
 
 
-@settings(max_examples=300, deadline=None, derandomize=True,
-          suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
+@pytest.mark.slow
+@settings(deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
 @given(documents(), st.integers(0, 2**31 - 1))
 def test_error_or_honest_status(doc, seed):
     try:
@@ -81,6 +82,7 @@ def test_error_or_honest_status(doc, seed):
         assert float(r.liftoff_distance) > 0.0
 
 
+@pytest.mark.slow
 def test_same_seed_is_bit_identical():
     """Determinism: the same inputs and seed give bit-identical results, run after run."""
     doc = copy.deepcopy(REFERENCE)
@@ -93,6 +95,7 @@ def test_same_seed_is_bit_identical():
     assert float(a.liftoff_distance) != float(c.liftoff_distance)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("thrust_scale, expected", [(0.4, "no liftoff by the end time")])
 def test_bad_design_status(thrust_scale, expected):
     doc = copy.deepcopy(REFERENCE)

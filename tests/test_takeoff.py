@@ -195,6 +195,7 @@ def test_load_factor_axes():
     np.testing.assert_allclose(flight_path_load_factors(climb, w), (0.1, 0.98), rtol=1e-12)
 
 
+@pytest.mark.slow
 def test_load_factors_are_the_accelerations(reference_run):
     """Newton along the flight path: dV/dt = g (n_x,path − sin γ), checked against the speed
     history by central differences over the water run; and the body-axis pair is the same
@@ -210,6 +211,7 @@ def test_load_factors_are_the_accelerations(reference_run):
     np.testing.assert_allclose(hist["nx"], rotated, atol=1e-12)
 
 
+@pytest.mark.slow
 def test_reference_takeoff_reproduces_flight_test(reference_run):
     """The reference aircraft's takeoff against the flight test of Wang et al. (2020) §5.
 
@@ -233,23 +235,25 @@ def test_reference_takeoff_reproduces_flight_test(reference_run):
     assert np.all(np.abs(hist["ny"][after] - 1.0) < 0.3)
 
 
+@pytest.mark.slow
 def test_step_size_convergence(aircraft):
     """Tightening the tolerances tenfold moves the liftoff distance by less than 0.1 %."""
     table = rest_wave_table(aircraft)
-    run = eqx.filter_jit(lambda ac, o: simulate(ac, table=table, accuracy=o).liftoff_distance)
-    a = float(run(aircraft, Accuracy(rtol=1e-7, atol=1e-9)))
-    b = float(run(aircraft, Accuracy(rtol=1e-8, atol=1e-10)))
+    a = float(simulate(aircraft, table=table, accuracy=Accuracy(rtol=1e-7, atol=1e-9)).liftoff_distance)
+    b = float(simulate(aircraft, table=table, accuracy=Accuracy(rtol=1e-8, atol=1e-10)).liftoff_distance)
     assert abs(a - b) / b < 1e-3
 
 
+@pytest.mark.slow
 def test_half_thrust_reports_no_liftoff(aircraft):
     """A design with half the installed thrust cannot get over the hump: 'no liftoff'."""
     weak = eqx.tree_at(lambda a: a.propulsion.thrust_scale, aircraft, aircraft.propulsion.thrust_scale * 0.5)
-    r = eqx.filter_jit(simulate)(weak)
+    r = simulate(weak)
     assert int(r.status) == Status.NO_LIFTOFF
     assert float(r.max_speed) < 45.0
 
 
+@pytest.mark.slow
 def test_draft_smoothing_bias_on_liftoff_distance(aircraft):
     """The 2 mm draft smoothing (MODEL.md part 1) biases the liftoff distance by < 0.1 %:
     compared with a 0.5 mm width, everything else equal. The default C³ ramp and MODEL.md's
@@ -260,8 +264,7 @@ def test_draft_smoothing_bias_on_liftoff_distance(aircraft):
     hull = aircraft.hull
     sharp = eqx.tree_at(lambda a: a.hull, aircraft, dataclasses.replace(hull, draft_smoothing=5e-4))
     soft = eqx.tree_at(lambda a: a.hull, aircraft, dataclasses.replace(hull, draft_kernel="softplus"))
-    run = eqx.filter_jit(lambda ac: simulate(ac, table=table))
-    a, b, c = run(aircraft), run(sharp), run(soft)
+    a, b, c = (simulate(x, table=table) for x in (aircraft, sharp, soft))
     assert hull.draft_kernel == "ramp"
     assert all(int(r.status) == Status.LIFTED_OFF for r in (a, b, c))
     bias = abs(float(a.liftoff_distance) - float(b.liftoff_distance)) / float(b.liftoff_distance)

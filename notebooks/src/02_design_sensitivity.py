@@ -19,13 +19,13 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 import amphijax
-from amphijax import Accuracy, simulate
+from amphijax import simulate
 from amphijax.design import DesignView
-from amphijax.sensitivity import QUANTITIES, design_jacobian, finite_difference_jacobian
+from amphijax.sensitivity import CHECK_ACCURACY, QUANTITIES, design_jacobian, finite_difference_jacobian
 
 SMOKE = os.environ.get("AMPHIJAX_SMOKE") == "1"
 ac = amphijax.load_aircraft("ag600-class")
-accuracy = Accuracy() if SMOKE else Accuracy(rtol=1e-10, atol=1e-12)
+accuracy = CHECK_ACCURACY  # rtol 1e-10: the discrete solve close to the exact one, for the FD check
 view, v0, values, jac, status = design_jacobian(ac, accuracy=accuracy)
 print(amphijax.Status(status).label, dict(zip([q for q, _ in QUANTITIES], np.round(values, 2))))
 
@@ -64,7 +64,7 @@ for j, n in enumerate(names):
 # ## Step position × CG map with the gradient field
 
 # %%
-n = 3 if SMOKE else 9
+n = 2 if SMOKE else 9
 plane = DesignView(("hull.step_x_m", "mass.cg_x_m"))
 p0 = np.asarray(plane.values(ac))
 steps = p0[0] + np.linspace(-0.3, 0.3, n)

@@ -180,7 +180,8 @@ plt.show()
 
 # %%
 m = 4 if SMOKE else 32
-mc = run_montecarlo(ac, m, SEA_STATES[4][3], seed=4, gradient_samples=m, progress=False)
+design = ("mass.cg_x_m", "pilot.pitch_gain") if SMOKE else None  # None: the sensitivity set
+mc = run_montecarlo(ac, m, SEA_STATES[4][3], seed=4, gradient_samples=m, design=design, progress=False)
 g = mc.summary["gradient"]
 print(f"mean liftoff distance over {g['used']} of {g['samples']} samples: {g['mean_liftoff_distance_m']:.2f} m")
 names = list(g["parameters"])
