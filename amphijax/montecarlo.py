@@ -122,12 +122,15 @@ class GradientElement(eqx.Module):
         return {"distance": d, "status": status, "gradient": g}
 
 
-def distance_gradients(aircraft, keys, design, *, accuracy=GRADIENT_ACCURACY, lanes=4, chunk_size=256,
-                       devices=None, placement="devices", progress=None):
+def distance_gradients(aircraft, keys, design, *, values=None, accuracy=GRADIENT_ACCURACY, lanes=4,
+                       chunk_size=256, devices=None, placement="devices", progress=None):
     """Per-sample liftoff distance and its gradient with respect to ``design`` (names or a
-    DesignView) at each sample's fixed noise. Returns (distance [M], status [M], gradient [M, k],
-    view, design values, info). Reverse mode through the solve (RecursiveCheckpointAdjoint): the
-    memory per lane is large, hence the narrow default ``lanes``.
+    DesignView) at each sample's fixed noise.
+
+    ``values``: an [M, k] array of design values per sample (file units); None evaluates every
+    sample at the aircraft's own. Returns (distance [M], status [M], gradient [M, k], view, the
+    aircraft's design values [k], info). Reverse mode through the solve
+    (RecursiveCheckpointAdjoint): the memory per lane is large, hence the narrow default ``lanes``.
     """
     view = design if isinstance(design, DesignView) else DesignView(list(design))
     v0 = np.asarray(view.values(aircraft))
@@ -136,7 +139,12 @@ def distance_gradients(aircraft, keys, design, *, accuracy=GRADIENT_ACCURACY, la
     table = None if per_table else eqx.filter_jit(rest_wave_table)(aircraft)
     m = int(keys.shape[0])
     key_host = np.asarray(jax.random.key_data(keys))
-    v_host = np.broadcast_to(v0, (m, v0.shape[0])).copy()
+    if values is None:
+        v_host = np.broadcast_to(v0, (m, v0.shape[0])).copy()
+    else:
+        v_host = np.asarray(values, dtype=v0.dtype)
+        if v_host.shape != (m, v0.shape[0]):
+            raise ValueError(f"values must have shape [{m}, {v0.shape[0]}] (samples, design), got {v_host.shape}")
     element = GradientElement(view=view, accuracy=accuracy, impl=impl, table_per_element=per_table)
     arrays, info = map_blocks(element, shared=(aircraft, table), per_element=(key_host, v_host), n=m, lanes=lanes,
                               chunk_size=chunk_size, devices=devices, placement=placement, progress=progress,

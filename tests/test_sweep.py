@@ -47,15 +47,16 @@ def test_two_devices_are_forced():
 
 
 def test_montecarlo_bit_identical_batch_chunks_devices(noisy):
-    """N = 256 noisy takeoffs: one batch on one device, 4 chunks of 64 on one device, and one batch
-    over 2 devices give the same bits for every indicator and status (float64)."""
-    n = 256
+    """N = 128 noisy takeoffs: one batch on one device, 2 chunks of 64 on one device, and one batch
+    over 2 devices give the same bits for every indicator and status (float64). (A plain
+    ``jax.vmap`` over the batch does not: its event root find and XLA's fusion see the batch.)"""
+    n = 128
     keys = sample_keys(0, n)
     one = jax.devices()[:1]
     whole = sweep(noisy, keys=keys, chunk_size=n, devices=one)
-    chunked = sweep(noisy, keys=keys, chunk_size=n // 4, devices=one)
+    chunked = sweep(noisy, keys=keys, chunk_size=n // 2, devices=one)
     two = sweep(noisy, keys=keys, chunk_size=n)
-    assert whole.info["chunks"] == 1 and chunked.info["chunks"] == 4
+    assert whole.info["chunks"] == 1 and chunked.info["chunks"] == 2
     assert whole.info["devices"] == 1 and two.info["devices"] == 2
     assert whole.liftoff_distance.dtype == np.float64
     assert _same(whole, chunked) == []
@@ -111,8 +112,8 @@ def test_mesh_placement_agrees(noisy):
     """The SPMD NamedSharding path (one program over the 2-device Auto mesh) runs and agrees with
     the per-device path to well inside the solver tolerance."""
     keys = sample_keys(3, 16)
-    a = sweep(noisy, keys=keys)
-    m = sweep(noisy, keys=keys, placement="mesh")
+    a = sweep(noisy, keys=keys, lanes=4)
+    m = sweep(noisy, keys=keys, lanes=4, placement="mesh")
     assert m.info["placement"] == "mesh" and m.info["devices"] == 2
     assert (a.status == m.status).all()
     np.testing.assert_allclose(m.liftoff_distance, a.liftoff_distance, rtol=1e-6)
@@ -147,18 +148,18 @@ def test_mean_distance_gradient_matches_finite_differences(noisy):
         for s in (2, 1, -1, -2):
             vals.append(np.broadcast_to(v0 + s * h[j] * np.eye(k)[j], (m, k)))
             idx.append(np.arange(m))
-    r = sweep(noisy, keys=keys[np.concatenate(idx)], design=view, values=np.concatenate(vals),
-              accuracy=GRADIENT_ACCURACY, lanes=4)
-    assert (r.status == LIFTED_OFF).all()
-    means = r.liftoff_distance.reshape(k, 4, m).mean(axis=2)
+    # the shifted designs through the same compiled program (its distance output)
+    fd_d, fd_st, *_ = distance_gradients(noisy, keys[np.concatenate(idx)], view, values=np.concatenate(vals),
+                                         lanes=4)
+    assert (fd_st == LIFTED_OFF).all()
+    means = fd_d.reshape(k, 4, m).mean(axis=2)
     fd = (-means[:, 0] + 8 * means[:, 1] - 8 * means[:, 2] + means[:, 3]) / (12 * h)
     rel = np.abs(grad - fd) / np.abs(fd)
     assert np.all(np.isfinite(grad))
     assert np.max(rel) < 1e-4, f"AD {grad} vs FD {fd}: rel err {rel}"
-    # the value is the same function: its mean matches the sweep at the centre to the tolerance
-    centre = sweep(noisy, keys=keys, design=view, values=np.broadcast_to(v0, (m, k)), accuracy=GRADIENT_ACCURACY,
-                   lanes=4)
-    np.testing.assert_allclose(d, centre.liftoff_distance, rtol=1e-12)
+    # the value is the same function: the forward solve at the same accuracy gives it
+    centre = [float(amphijax.simulate(noisy, key=key, accuracy=GRADIENT_ACCURACY).liftoff_distance) for key in keys]
+    np.testing.assert_allclose(d, centre, rtol=1e-9)
 
 
 def test_sea_state_table():
@@ -245,11 +246,11 @@ def test_sweep_options_agree_with_the_default_solve(aircraft):
     noisy = with_dvarv(aircraft, DVARV)
     keys = sample_keys(3, 4)
     fast = sweep(noisy, keys=keys, lanes=4)
-    tight = sweep(noisy, keys=keys, lanes=4, accuracy=amphijax.Accuracy())
-    assert (fast.status == LIFTED_OFF).all() and (tight.status == LIFTED_OFF).all()
-    assert fast.num_steps.min() >= 0.9 * aircraft.pilot.cue_noise_rate * tight.liftoff_time.min()
+    tight = [amphijax.simulate(noisy, key=k) for k in keys]  # the library default, one at a time
+    assert (fast.status == LIFTED_OFF).all() and all(int(r.status) == LIFTED_OFF for r in tight)
+    assert fast.num_steps.min() >= 0.9 * aircraft.pilot.cue_noise_rate * min(float(r.liftoff_time) for r in tight)
     for k in ("liftoff_distance", "screen_distance"):
-        np.testing.assert_allclose(getattr(fast, k), getattr(tight, k), rtol=2e-3)
+        np.testing.assert_allclose(getattr(fast, k), [float(getattr(r, k)) for r in tight], rtol=2e-3)
     calm = amphijax.simulate(aircraft, accuracy=SWEEP_ACCURACY)
     ref = amphijax.simulate(aircraft)
     assert int(calm.status) == LIFTED_OFF

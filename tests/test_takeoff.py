@@ -19,7 +19,6 @@ from amphijax.monitors import Monitors
 from amphijax.pilot import (Pilot, neuromuscular_rates, sample_cue_noise, steady_pilot_state, throttle_command,
                             throttle_schedule)
 from amphijax.propulsion import EngineState
-from amphijax.solve import rest_wave_table
 from amphijax.state import State, pack, unpack, vector_field
 from amphijax.smooth import hermite_interp
 from amphijax.status import Status
@@ -238,9 +237,8 @@ def test_reference_takeoff_reproduces_flight_test(reference_run):
 @pytest.mark.slow
 def test_step_size_convergence(aircraft):
     """Tightening the tolerances tenfold moves the liftoff distance by less than 0.1 %."""
-    table = rest_wave_table(aircraft)
-    a = float(simulate(aircraft, table=table, accuracy=Accuracy(rtol=1e-7, atol=1e-9)).liftoff_distance)
-    b = float(simulate(aircraft, table=table, accuracy=Accuracy(rtol=1e-8, atol=1e-10)).liftoff_distance)
+    a = float(simulate(aircraft, accuracy=Accuracy(rtol=1e-7, atol=1e-9)).liftoff_distance)
+    b = float(simulate(aircraft, accuracy=Accuracy(rtol=1e-8, atol=1e-10)).liftoff_distance)
     assert abs(a - b) / b < 1e-3
 
 
@@ -260,11 +258,10 @@ def test_draft_smoothing_bias_on_liftoff_distance(aircraft):
     softplus give the same takeoff: liftoff distances within 1e-7 relative (measured 1.7e-9)."""
     import dataclasses
 
-    table = rest_wave_table(aircraft)
     hull = aircraft.hull
     sharp = eqx.tree_at(lambda a: a.hull, aircraft, dataclasses.replace(hull, draft_smoothing=5e-4))
     soft = eqx.tree_at(lambda a: a.hull, aircraft, dataclasses.replace(hull, draft_kernel="softplus"))
-    a, b, c = (simulate(x, table=table) for x in (aircraft, sharp, soft))
+    a, b, c = (simulate(x) for x in (aircraft, sharp, soft))
     assert hull.draft_kernel == "ramp"
     assert all(int(r.status) == Status.LIFTED_OFF for r in (a, b, c))
     bias = abs(float(a.liftoff_distance) - float(b.liftoff_distance)) / float(b.liftoff_distance)

@@ -13,13 +13,11 @@ import os
 import jax
 
 jax.config.update("jax_enable_x64", True)
-import equinox as eqx
 import jax.numpy as jnp
 import matplotlib.pyplot as plt
 import numpy as np
 
 import amphijax
-from amphijax import simulate
 from amphijax.design import DesignView
 from amphijax.sensitivity import CHECK_ACCURACY, QUANTITIES, design_jacobian, finite_difference_jacobian
 
@@ -72,13 +70,11 @@ cgs = p0[1] + np.linspace(-0.3, 0.3, n)
 grid = jnp.asarray(np.stack(np.meshgrid(steps, cgs, indexing="xy"), -1).reshape(-1, 2))
 
 
-def distance(v):
-    return simulate(plane.apply(ac, v)).liftoff_distance
-
-
-vals, grads = eqx.filter_jit(jax.vmap(jax.value_and_grad(distance)))(grid)
-vals = np.asarray(vals).reshape(n, n)
-grads = np.asarray(grads).reshape(n, n, 2)
+# value and gradient at each grid point: forward mode through the takeoff (one compiled program
+# for the plane's two parameters, reused at every point)
+points = [design_jacobian(plane.apply(ac, v), names=plane.names, accuracy=accuracy) for v in grid]
+vals = np.array([p[2][0] for p in points]).reshape(n, n)
+grads = np.array([p[3][0] for p in points]).reshape(n, n, 2)
 fig, ax = plt.subplots(figsize=(7, 5.5))
 cs = ax.contourf(steps, cgs, vals, levels=12, cmap="viridis")
 fig.colorbar(cs, label="liftoff distance [m]")

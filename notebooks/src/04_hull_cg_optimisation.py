@@ -3,7 +3,7 @@
 #
 # `optimise/hull_cg.py` minimises the liftoff distance with optax Adam on exact gradients,
 # penalising porpoising-band, pitch and static-stability violations. Here a short run of the
-# same problem, its history, and the takeoff before and after. `AMPHIJAX_SMOKE=1` runs 3
+# same problem, its history, and the takeoff before and after. `AMPHIJAX_SMOKE=1` runs 2
 # iterations; the full script runs 50.
 
 # %%
@@ -26,7 +26,7 @@ import amphijax  # noqa: E402
 SMOKE = os.environ.get("AMPHIJAX_SMOKE") == "1"
 ac = amphijax.load_aircraft("ag600-class")
 problem = hull_cg.Problem(ac)
-(best, z), history, sims = hull_cg.optimise_gradient(problem, 3 if SMOKE else 50)
+(best, z), history, sims = hull_cg.optimise_gradient(problem, 2 if SMOKE else 50)
 design = problem.v0 + hull_cg.SCALE * np.asarray(z)
 for name, a, b in zip(hull_cg.NAMES, problem.v0, design):
     print(f"{name:18s} {a:9.4f} -> {b:9.4f}")
