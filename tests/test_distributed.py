@@ -11,6 +11,7 @@ import socket
 import subprocess
 import sys
 
+import jax
 import numpy as np
 import pytest
 
@@ -34,7 +35,8 @@ def _last_json(text):
 def test_two_processes_over_loopback(tmp_path):
     # the single-process run first: its compiled block lands in the persistent compilation cache,
     # where the two processes find it (the same single-device program)
-    single = run_montecarlo(amphijax.load_aircraft("ag600-class"), 8, 0.05, seed=5, lanes=4, gradient_samples=0)
+    single = run_montecarlo(amphijax.load_aircraft("ag600-class"), 8, 0.05, seed=5, lanes=4, gradient_samples=0,
+                            devices=jax.devices()[:1])
     port = _free_port()
     env = {k: v for k, v in os.environ.items() if k != "XLA_FLAGS"}
     env["EQX_ON_ERROR"] = "nan"
@@ -59,7 +61,7 @@ def test_two_processes_over_loopback(tmp_path):
         s.pop("seconds")
     assert a == b  # every process has the whole result
     assert (tmp_path / "p0" / "samples.csv").exists() and not (tmp_path / "p1").exists()  # process 0 writes
-    # bit for bit the single-process run (this process: 2 local devices)
+    # bit for bit the single-process run (one device here: a block's result is the same on any)
     csv = np.loadtxt(tmp_path / "p0" / "samples.csv", delimiter=",", skiprows=1)
     s = single.samples
     assert np.array_equal(csv[:, 1], s.status)

@@ -89,9 +89,10 @@ def test_failures_never_spoil_the_batch(aircraft):
     good = np.array([v0, v0 * [1.0, 1.1, 1.0], v0 + [0.0, 0.0, 0.1]])
     bad = np.array([[0.3, v0[1], v0[2]], [v0[0], 30.0, v0[2]], [v0[0], v0[1], 2.5]])
     mixed = np.array([good[0], bad[0], good[1], bad[1], bad[2], good[2]])
-    r = sweep(aircraft, design=names, values=mixed, lanes=4)
+    one = jax.devices()[:1]  # one device: one compiled program (each device compiles its own)
+    r = sweep(aircraft, design=names, values=mixed, lanes=4, devices=one)
     assert [Status(s) for s in r.status] == [LIFTED_OFF, NO_LIFTOFF, LIFTED_OFF, PORPOISING, NO_SCREEN, LIFTED_OFF]
-    alone = sweep(aircraft, design=names, values=good, lanes=4)
+    alone = sweep(aircraft, design=names, values=good, lanes=4, devices=one)
     assert (alone.status == LIFTED_OFF).all()
     good_r = r[np.array([0, 2, 5])]
     assert (good_r.status == alone.status).all()
@@ -103,7 +104,7 @@ def test_failures_never_spoil_the_batch(aircraft):
     view = DesignView(names)
     s = stack([view.apply(aircraft, jax.numpy.asarray(v)) for v in mixed])
     assert isinstance(s, Stacked) and s.size == 6
-    by_stack = sweep(s, lanes=4)
+    by_stack = sweep(s, lanes=4, devices=one)
     assert (by_stack.status == r.status).all()
     np.testing.assert_allclose(by_stack.liftoff_distance, r.liftoff_distance, rtol=1e-9)
 
@@ -112,7 +113,7 @@ def test_mesh_placement_agrees(noisy):
     """The SPMD NamedSharding path (one program over the 2-device Auto mesh) runs and agrees with
     the per-device path to well inside the solver tolerance."""
     keys = sample_keys(3, 16)
-    a = sweep(noisy, keys=keys, lanes=4)
+    a = sweep(noisy, keys=keys, lanes=4, devices=jax.devices()[:1])
     m = sweep(noisy, keys=keys, lanes=4, placement="mesh")
     assert m.info["placement"] == "mesh" and m.info["devices"] == 2
     assert (a.status == m.status).all()
@@ -150,7 +151,7 @@ def test_mean_distance_gradient_matches_finite_differences(noisy):
             idx.append(np.arange(m))
     # the shifted designs through the same compiled program (its distance output)
     fd_d, fd_st, *_ = distance_gradients(noisy, keys[np.concatenate(idx)], view, values=np.concatenate(vals),
-                                         lanes=4)
+                                         lanes=4, devices=jax.devices()[:1])
     assert (fd_st == LIFTED_OFF).all()
     means = fd_d.reshape(k, 4, m).mean(axis=2)
     fd = (-means[:, 0] + 8 * means[:, 1] - 8 * means[:, 2] + means[:, 3]) / (12 * h)

@@ -2,7 +2,7 @@
 # # 02 · Design sensitivity: what moves the liftoff distance
 #
 # Exact gradients of liftoff distance, liftoff time and distance to the screen with respect to
-# the hull step position, deadrise, CG and pilot gains, by reverse-mode AD through the whole
+# the hull step position, deadrise, CG and pilot gains, by forward-mode AD through the whole
 # takeoff (diffrax, root-found liftoff event). Checked against central finite differences, then
 # a two-dimensional map of step position × CG with the gradient field drawn over it.
 # `AMPHIJAX_SMOKE=1` uses coarse grids.
