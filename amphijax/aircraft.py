@@ -259,8 +259,8 @@ def save_aircraft(ac: Aircraft, path, *, like=None) -> None:
         ac: the aircraft.
         path: the file to write.
         like: an aircraft file (path or built-in name) whose layout and comments to keep; its
-            values are replaced by the aircraft's (keys the tree derives, such as ``chine_z_m``,
-            are dropped when they no longer match). None writes a plain document.
+            values are replaced by the aircraft's (``chine_z_m``, which the tree derives, is
+            dropped). None writes a plain document.
     """
     new = aircraft_document(ac)
     if like is None:

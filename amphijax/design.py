@@ -40,8 +40,13 @@ class Parameter:
 
 
 def _leaf_parameter(section, attr, name, f, index=None) -> Parameter:
+    def checked(leaf):
+        if index is not None and not -leaf.shape[0] <= index < leaf.shape[0]:
+            raise IndexError(f"design parameter {section}.{f.key}[{index}]: the aircraft has {leaf.shape[0]} values")
+        return leaf
+
     def path(ac):
-        leaf = getattr(getattr(ac, attr), name)
+        leaf = checked(getattr(getattr(ac, attr), name))
         return leaf if index is None else leaf[index]
 
     def get(ac):
@@ -49,7 +54,7 @@ def _leaf_parameter(section, attr, name, f, index=None) -> Parameter:
 
     def set_(ac, v):
         part = getattr(ac, attr)
-        leaf = getattr(part, name)
+        leaf = checked(getattr(part, name))
         new = jnp.asarray(v, dtype=jnp.result_type(leaf)) * f.scale
         if index is not None:
             new = leaf.at[index].set(new)

@@ -1,8 +1,8 @@
 """What a takeoff records at each saved time: the state, the loads, the load factors and the
 pilot's commands (evaluated inside the solve, ``diffrax.SubSaveAt(fn=record)``).
 
-Column names and units are those of :data:`COLUMNS`; every quantity is SI with angles in
-radians (files and figures convert).
+The columns are the state's variables (:data:`amphijax.state.NAMES`) and then
+:data:`FORCE_COLUMNS`; every quantity is SI with angles in radians (files and figures convert).
 """
 
 from __future__ import annotations
@@ -11,7 +11,16 @@ import numpy as np
 
 from .constants import G
 from .dynamics import excess_thrust_load_factor, flight_path_load_factors, forces, load_factors
-from .state import unpack, variables
+from .state import NAMES, unpack, variables
+
+#: The record's columns after the state, in order: load factors (body and flight-path axes, and
+#: thrust minus drag), thrust and aerodynamic lift and drag [N], water force terms [N], λ [-],
+#: water and aerodynamic moments [N m], the pilot's pitch reference [rad], airspeed [m/s] and
+#: the elevator [rad] and throttle [-] commands.
+FORCE_COLUMNS = ("nx", "ny", "nx_flight_path", "ny_flight_path", "nx_excess_thrust", "thrust", "aero_lift",
+                 "aero_drag", "buoyancy", "planing_lift", "friction", "afterbody_friction", "pressure_drag", "spray",
+                 "wave", "mean_ratio", "water_moment", "aero_moment", "pitch_reference", "speed", "elevator_command",
+                 "throttle_command")
 
 
 def record(t, y, args) -> dict:
@@ -45,6 +54,7 @@ def finite_histories(time, records, liftoff_time) -> dict[str, np.ndarray]:
     t = np.asarray(time)
     ok = np.isfinite(t)
     out = {"time": t[ok]}
-    out.update({k: np.asarray(v)[ok] for k, v in records.items()})
+    order = [k for k in NAMES + FORCE_COLUMNS if k in records]  # jax.tree.map sorts the dict's keys
+    out.update({k: np.asarray(records[k])[ok] for k in order})
     out["on_water"] = out["time"] < float(liftoff_time)
     return out

@@ -97,7 +97,7 @@ class Hull(eqx.Module):
 class HullPoints(eqx.Module):
     """Quadrature points along the hull with interpolated section properties, and the step.
 
-    They depend on the hull alone: :func:`amphijax.simulate.simulate` computes them once per
+    They depend on the hull alone: :func:`amphijax.solve.initial_state` computes them once per
     takeoff and passes them to every force evaluation (``points=``), which keeps the
     interpolations out of the integrator's inner loop and its adjoint.
     """
@@ -110,7 +110,7 @@ class HullPoints(eqx.Module):
     beam: Scalar  # chine beam at the step [m]
     step_deadrise: Scalar  # [rad]
     step_keel_z: Scalar  # forebody keel height at the step [m]
-    aft_count: int = eqx.field(static=True, default=0)  # the first aft_count points lie aft of the step
+    aft_count: int = eqx.field(static=True)  # the first aft_count points lie aft of the step
 
 
 def _gauss(n: int, a, b):

@@ -1,4 +1,5 @@
-"""The paper's §5 indicators of a takeoff, and the time histories behind Fig. 7."""
+"""The paper's §5 indicators of a takeoff, from its result and histories (Fig. 7), and the
+flight-test numbers they are compared with."""
 
 import tomllib
 from importlib import resources

@@ -52,7 +52,7 @@ class TakeoffResult(eqx.Module):
     screen_time: jax.Array
     screen_distance: jax.Array
     screen_speed: jax.Array
-    max_speed: jax.Array  # highest speed reached on the water [m/s]
+    max_speed: jax.Array  # highest speed on the water [m/s]: over the history when one is saved, else at its end
     liftoff_state: State  # the state at liftoff (or at the end of the water run)
     num_steps: jax.Array
 
@@ -186,10 +186,10 @@ def rest_wave_table(aircraft):
     return wave_table(ac.hull, ac.mass.cg_x, ac.mass.cg_z, fl.altitude, fl.pitch)
 
 
-def _saveat(ts, forces: bool):
+def _saveat(ts, with_forces: bool):
     if ts is None:
         return dfx.SaveAt(t1=True)
-    return dfx.SaveAt(subs=[dfx.SubSaveAt(t1=True), dfx.SubSaveAt(ts=ts, fn=record if forces else record_state)])
+    return dfx.SaveAt(subs=[dfx.SubSaveAt(t1=True), dfx.SubSaveAt(ts=ts, fn=record if with_forces else record_state)])
 
 
 def _split(sol):
@@ -208,8 +208,8 @@ class History(eqx.Module):
 
 
 def simulate_with_history(aircraft, *, key=None, table=None, accuracy: Accuracy = Accuracy(),
-          differentiation: Differentiation = Differentiation(), history_dt: float = 0.0,
-          history_forces: bool = True) -> tuple[TakeoffResult, History | None]:
+                          differentiation: Differentiation = Differentiation(), history_dt: float = 0.0,
+                          history_forces: bool = True) -> tuple[TakeoffResult, History | None]:
     """One takeoff and, with ``history_dt`` > 0 [s], its histories, differentiable like the result.
 
     See :func:`simulate` for the other arguments. ``history_forces``: record the loads, load

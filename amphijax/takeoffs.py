@@ -69,8 +69,10 @@ def takeoff(aircraft, *, key=None, accuracy: Accuracy = Accuracy(),
     Returns:
         A :class:`Takeoff`. Indicators a status does not reach are None.
     """
-    if output.history_dt <= 0:
-        raise ValueError("takeoff() needs histories: Output.history_dt must be > 0 (use simulate() without)")
+    if output.history_dt <= 0 or not output.forces:
+        raise ValueError("takeoff() needs histories with forces (its indicators read the load factors): "
+                         "Output.history_dt must be > 0 and Output.forces True; use simulate() or "
+                         "amphijax.solve.simulate_with_history otherwise")
     result, history = _solve_with_history_jit(aircraft, key, accuracy, differentiation, output)
     hist = finite_histories(history.time, history.records, result.liftoff_time)
     status = Status(int(result.status))

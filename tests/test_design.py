@@ -37,6 +37,8 @@ def test_unknown_design_parameter_is_named(aircraft):
         DesignView(["mass.cg_x"])
     with pytest.raises(KeyError, match="an array"):
         parameter("hull.deadrise_deg")
+    with pytest.raises(IndexError, match=r"hull.deadrise_deg\[99\].*21 values"):
+        DesignView(["hull.deadrise_deg[99]"]).values(aircraft)
 
 
 def test_every_float_leaf_is_a_design_parameter_by_its_file_key(aircraft):

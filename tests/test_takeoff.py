@@ -211,6 +211,22 @@ def test_load_factors_are_the_accelerations(reference_run):
 
 
 @pytest.mark.slow
+def test_history_columns_and_options(reference_takeoff, aircraft):
+    """The history: time, the 17 state variables in layout order, then the loads and commands
+    (amphijax.history.FORCE_COLUMNS), every column one value per saved time; takeoff() refuses
+    a history without forces (its indicators read the load factors)."""
+    import amphijax
+    from amphijax.history import FORCE_COLUMNS
+    from amphijax.state import NAMES
+
+    hist = reference_takeoff.history
+    assert list(hist) == ["time", *NAMES, *FORCE_COLUMNS, "on_water"]
+    assert {v.shape for v in hist.values()} == {hist["time"].shape}
+    with pytest.raises(ValueError, match="Output.forces"):
+        amphijax.takeoff(aircraft, output=amphijax.Output(forces=False))
+
+
+@pytest.mark.slow
 def test_reference_takeoff_reproduces_flight_test(reference_run):
     """The reference aircraft's takeoff against the flight test of Wang et al. (2020) §5.
 

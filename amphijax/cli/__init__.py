@@ -67,6 +67,3 @@ def main(argv=None):
         print(f"error: {err}", file=sys.stderr)
         return 2
 
-
-if __name__ == "__main__":
-    sys.exit(main())

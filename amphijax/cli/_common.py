@@ -10,7 +10,6 @@ from pathlib import Path
 def setup_jax():
     """float64 and the persistent compilation cache (``JAX_COMPILATION_CACHE_DIR`` or
     ``~/.cache/amphijax/jax``); returns the jax module."""
-    os.environ.setdefault("EQX_ON_ERROR", "nan")
     import jax
 
     jax.config.update("jax_enable_x64", True)
