@@ -25,43 +25,31 @@ def fail(message) -> int:
     return 2
 
 
-def finite_positive(name):
-    """An argparse type: a finite number > 0."""
+def checked(name, convert, ok, requirement, *, what="a number", note=""):
+    """An argparse type: ``convert(text)`` (a ValueError says "NAME must be WHAT"), then
+    ``ok(x)`` or "NAME must REQUIREMENT, got TEXT" (+ ``note``)."""
     def parse(text):
         try:
-            x = float(text)
+            x = convert(text)
         except ValueError:
-            raise argparse.ArgumentTypeError(f"{name} must be a number, got {text!r}") from None
-        if not math.isfinite(x) or x <= 0:
-            raise argparse.ArgumentTypeError(f"{name} must be a finite number > 0, got {text!r}")
+            raise argparse.ArgumentTypeError(f"{name} must be {what}, got {text!r}") from None
+        if not ok(x):
+            raise argparse.ArgumentTypeError(f"{name} must {requirement}, got {text!r}{note}")
         return x
 
     return parse
+
+
+def finite_positive(name):
+    """An argparse type: a finite number > 0."""
+    return checked(name, float, lambda x: math.isfinite(x) and x > 0, "be a finite number > 0")
 
 
 def finite(name):
     """An argparse type: a finite number."""
-    def parse(text):
-        try:
-            x = float(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"{name} must be a number, got {text!r}") from None
-        if not math.isfinite(x):
-            raise argparse.ArgumentTypeError(f"{name} must be finite, got {text!r}")
-        return x
-
-    return parse
+    return checked(name, float, math.isfinite, "be finite")
 
 
 def int_at_least(name, lowest):
     """An argparse type: a whole number >= ``lowest``."""
-    def parse(text):
-        try:
-            x = int(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"{name} must be a whole number, got {text!r}") from None
-        if x < lowest:
-            raise argparse.ArgumentTypeError(f"{name} must be >= {lowest}, got {text!r}")
-        return x
-
-    return parse
+    return checked(name, int, lambda x: x >= lowest, f"be >= {lowest}", what="a whole number")

@@ -1,6 +1,5 @@
 """``amphijax montecarlo``: N noisy takeoffs, their statistics, histogram and CRN gradient."""
 
-import argparse
 import json
 import math
 import sys
@@ -10,7 +9,7 @@ import numpy as np
 
 from ..montecarlo import SEA_STATES
 from ..status import Status
-from ._common import fail, int_at_least, setup_jax
+from ._common import checked, fail, int_at_least, setup_jax
 
 
 
@@ -23,46 +22,12 @@ def _nonnegative_int(name):
     return int_at_least(name, 0)
 
 
-def _dvarv(text):
-    try:
-        x = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"--dvarv must be a number, got {text!r}") from None
-    if not math.isfinite(x) or not 0.0 <= x <= 1.0:
-        raise argparse.ArgumentTypeError(
-            f"--dvarv must lie in [0, 1] (a variance; the aircraft file's range), got {text!r}")
-    return x
-
-
-def _sea_state(text):
-    try:
-        x = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"--sea-state must be a WMO code 0-6, got {text!r}") from None
-    if x not in SEA_STATES:
-        raise argparse.ArgumentTypeError(f"--sea-state must be a WMO code 0-6, got {text!r} (7-9: waves over 6 m, "
-                                         "beyond flying-boat takeoff limits)")
-    return x
-
-
-def _rtol(text):
-    try:
-        x = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"--rtol must be a number, got {text!r}") from None
-    if not math.isfinite(x) or not 1e-12 <= x <= 1e-2:
-        raise argparse.ArgumentTypeError(f"--rtol must lie in [1e-12, 1e-2], got {text!r}")
-    return x
-
-
-def _seed(text):
-    try:
-        x = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"--seed must be a whole number, got {text!r}") from None
-    if not 0 <= x < 2**32:
-        raise argparse.ArgumentTypeError(f"--seed must lie in [0, 2**32), got {text!r}")
-    return x
+_dvarv = checked("--dvarv", float, lambda x: math.isfinite(x) and 0.0 <= x <= 1.0,
+                 "lie in [0, 1] (a variance; the aircraft file's range)")
+_sea_state = checked("--sea-state", int, lambda x: x in SEA_STATES, "be a WMO code 0-6", what="a WMO code 0-6",
+                     note=" (7-9: waves over 6 m, beyond flying-boat takeoff limits)")
+_rtol = checked("--rtol", float, lambda x: math.isfinite(x) and 1e-12 <= x <= 1e-2, "lie in [1e-12, 1e-2]")
+_seed = checked("--seed", int, lambda x: 0 <= x < 2**32, "lie in [0, 2**32)", what="a whole number")
 
 
 def add_parser(subparsers):
