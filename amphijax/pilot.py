@@ -84,7 +84,8 @@ def pilot_rates(pilot: Pilot, s: PilotState, *, elevator_cmd, throttle_cmd, pitc
     The elevator lags the neuromuscular output with τ_e; each neuromuscular filter is
     :func:`neuromuscular_rates`; the cues are first-order low-passes (ω_f) of the noisy true
     pitch and rate (:func:`cue_input`); the integral is that of the attitude error.
-    ``noise``: the θ and q standard normals at this time.
+    ``noise``: the θ and q standard normals at this time. The integral has back-calculation
+    anti-windup (:func:`integral_rate`).
     """
     d_ne, d_ned = neuromuscular_rates(pilot, elevator_cmd, s.nm_elevator, s.nm_elevator_rate)
     d_np, d_npd = neuromuscular_rates(pilot, throttle_cmd, s.nm_throttle, s.nm_throttle_rate)
@@ -93,8 +94,42 @@ def pilot_rates(pilot: Pilot, s: PilotState, *, elevator_cmd, throttle_cmd, pitc
         nm_elevator=d_ne, nm_elevator_rate=d_ned, nm_throttle=d_np, nm_throttle_rate=d_npd,
         pitch_cue=pilot.cue_filter * (cue_input(pilot, pitch, noise[0]) - s.pitch_cue),
         rate_cue=pilot.cue_filter * (cue_input(pilot, pitch_rate, noise[1]) - s.rate_cue),
-        pitch_error_integral=pitch_ref - s.pitch_cue,
+        pitch_error_integral=integral_rate(pilot, pitch_ref, s.pitch_cue, s.rate_cue, s.pitch_error_integral),
     )
+
+
+ANTI_WINDUP_WIDTH = 0.01745  # rad (1°): the smooth onset of the back-calculation
+#: The demand, in elevator travels, beyond which the integral is driven back: there the tanh
+#: saturation gives 95 % of the travel and its incremental gain 1 − 0.95² is below 0.1.
+ANTI_WINDUP_DEMAND = 1.8318  # atanh(0.95)
+
+
+def integral_rate(pilot: Pilot, pitch_ref, pitch_cue, rate_cue, error_integral):
+    """d/dt ∫e dt [rad]: the attitude error e = θ_r − 𝒱(θ), less the back-calculation of the
+    demand the saturated elevator cannot follow (anti-windup).
+
+    Back-calculation (Åström & Hägglund, *PID Controllers: Theory, Design, and Tuning*, 2nd ed.
+    1995, §3.5; Åström & Murray, *Feedback Systems*, 2008, §10.4): the integrator is driven back
+    by (δ_sat − δ)/T_t. The saturation here is smooth (tanh, :func:`elevator_command`), so the
+    excess is taken beyond the demand δ_w = atanh(0.95)·δ_max at which the elevator gives 95 %
+    of its travel (its incremental gain below 0.1; back-calculating from δ_max itself would
+    hold the elevator at tanh(1) = 76 % of its travel), converted to integral units by the
+    integral's elevator gain G = f K_q K_θ K_i: d∫e/dt = e − excess(δ)/(G T_t). Tracking time
+    T_t = √(T_i T_d) (their rule of thumb) with the integral time T_i = 1/K_i and the rate
+    loop's derivative time T_d = 1/K_θ. The excess is a C³ ramp (:func:`soft_ramp`, width 1°)
+    that is exactly zero while |δ| ≤ δ_w − 1°, so a run whose demand stays below it (the
+    reference) is unchanged to the bit; without it a pilot held at full nose-up for most of a
+    water run winds the integral up and over-rotates after liftoff. K_i = 0 or K_θ = 0 (no
+    integral action) leaves the plain integral.
+    """
+    error = pitch_ref - pitch_cue
+    demand = elevator_demand(pilot, pitch_ref, pitch_cue, rate_cue, error_integral)
+    w, top = ANTI_WINDUP_WIDTH, ANTI_WINDUP_DEMAND * pilot.elevator_limit
+    excess = soft_ramp(demand - top, w) - soft_ramp(-demand - top, w)
+    gain = pilot.gain_reduction * pilot.rate_gain * pilot.pitch_gain * pilot.integral_gain
+    acts = (pilot.integral_gain > 0) & (pilot.pitch_gain > 0) & (gain != 0)
+    tracking_time = 1.0 / jnp.sqrt(jnp.where(acts, pilot.integral_gain * pilot.pitch_gain, 1.0))
+    return error - jnp.where(acts, excess / jnp.where(acts, gain * tracking_time, 1.0), 0.0)
 
 
 def pitch_reference(pilot: Pilot, speed):
@@ -129,8 +164,8 @@ def throttle_command(pilot: Pilot, idle, t, speed_cue):
     return x + soft_ramp(-x, w) - soft_ramp(x - 1.0 - w, w)
 
 
-def elevator_command(pilot: Pilot, pitch_ref, pitch_cue, rate_cue, error_integral):
-    """Pilot's elevator output before the neuromuscular filter [rad], saturated (tanh).
+def elevator_demand(pilot: Pilot, pitch_ref, pitch_cue, rate_cue, error_integral):
+    """Pilot's elevator demand before the saturation [rad].
 
     δ = δ_trim + f K_q [K_θ (e + K_i ∫e dt) − 𝒱(q)], e = θ_r − 𝒱(θ). The integral term is
     amphijax's addition to the Fig. 4 structure: it stands for the pilot re-trimming as the
@@ -139,7 +174,13 @@ def elevator_command(pilot: Pilot, pitch_ref, pitch_cue, rate_cue, error_integra
     """
     error = pitch_ref - pitch_cue + pilot.integral_gain * error_integral
     loop = pilot.gain_reduction * pilot.rate_gain * (pilot.pitch_gain * error - rate_cue)
-    return sat(pilot.elevator_trim + loop, pilot.elevator_limit)
+    return pilot.elevator_trim + loop
+
+
+def elevator_command(pilot: Pilot, pitch_ref, pitch_cue, rate_cue, error_integral):
+    """Pilot's elevator output before the neuromuscular filter [rad]: the demand
+    (:func:`elevator_demand`) saturated at the travel (tanh)."""
+    return sat(elevator_demand(pilot, pitch_ref, pitch_cue, rate_cue, error_integral), pilot.elevator_limit)
 
 
 def neuromuscular_rates(pilot: Pilot, command, y, ydot):

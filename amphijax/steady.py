@@ -46,7 +46,7 @@ class PlaningPoint(eqx.Module):
     resistance: jax.Array  # horizontal water resistance [N]
     thrust: jax.Array  # required thrust along its line [N]
     porpoising_critical_trim: jax.Array  # [rad]
-    converged: jax.Array  # bool
+    converged: jax.Array  # bool: the residuals vanish at a trim in (0, 30°) with the keel wetted
 
 
 def planing_residual(case: PlaningCase, trim, cg_height, *, sink_rate=0.0, rho=RHO_WATER, nu=NU_WATER, g=G):
@@ -98,6 +98,9 @@ def solve_planing(case: PlaningCase, *, rho=RHO_WATER, nu=NU_WATER, g=G) -> Plan
     _, _, lengths, resistance, thrust = planing_residual(case, trim, height, rho=rho, nu=nu, g=g)
     cl = weight / (0.5 * rho * case.speed**2 * case.beam**2)
     ok = (sol.result == optx.RESULTS.successful) & jnp.all(jnp.abs(residual(sol.value, None)) < 1e-7)
+    # a root of the residuals at a trim no planing hull runs at (Savitsky's laws: 2-15°) is no
+    # planing point: the trim must lie in (0, 30°) and the keel be wetted
+    ok = ok & (trim > 0.0) & (trim < jnp.radians(30.0)) & (lengths.keel > 0.0)
     return PlaningPoint(
         trim=trim,
         cg_height=height,

@@ -200,7 +200,7 @@ def test_heavier_boat_trims_higher():
 # ---------------------------------------------------------------- CLI
 CLI_ARGS = ["planing", "--speed", "14", "--mass", "4000", "--beam", "2.5", "--lcg", "3.5",
             "--vcg", "0.8", "--deadrise-deg", "20", "--thrust-angle-deg", "2", "--thrust-offset", "0.3"]
-KEYS = {"trim_deg", "lambda", "keel_wetted_length_m", "chine_wetted_length_m", "resistance_N",
+KEYS = {"status", "trim_deg", "lambda", "keel_wetted_length_m", "chine_wetted_length_m", "resistance_N",
         "porpoising_critical_trim_deg"}
 
 

@@ -8,7 +8,7 @@ import argparse
 import sys
 
 from . import montecarlo, takeoff, trimtrack
-from ._common import finite, finite_positive
+from ._common import in_range, out_directory
 from .hydrostatics import cmd_hydrostatics
 from .planing import cmd_planing
 from .sensitivity import cmd_sensitivity
@@ -33,7 +33,7 @@ def build_parser():
     se.add_argument("aircraft", nargs="?", default="ag600-class")
     se.add_argument("--check", action="store_true", help="add central finite differences (float64)")
     se.add_argument("--json", action="store_true")
-    se.add_argument("--out", help="directory for tornado.png")
+    se.add_argument("--out", type=out_directory(), help="directory for tornado.png")
     se.set_defaults(func=cmd_sensitivity)
 
     montecarlo.add_parser(sub)
@@ -44,16 +44,21 @@ def build_parser():
     h.set_defaults(func=cmd_hydrostatics)
 
     s = sub.add_parser("planing", help="steady planing equilibrium of a prismatic hull (Savitsky 1964)")
-    s.add_argument("--speed", type=finite_positive("--speed"), required=True, help="[m/s]")
-    s.add_argument("--mass", type=finite_positive("--mass"), required=True, help="[kg]")
-    s.add_argument("--beam", type=finite_positive("--beam"), required=True, help="chine beam [m]")
-    s.add_argument("--lcg", type=finite_positive("--lcg"), required=True, help="CG forward of the transom [m]")
-    s.add_argument("--vcg", type=finite("--vcg"), required=True, help="CG above the keel [m]")
-    s.add_argument("--deadrise-deg", type=finite("--deadrise-deg"), required=True)
-    s.add_argument("--thrust-angle-deg", type=finite("--thrust-angle-deg"), default=0.0, help="ε, thrust line to keel")
-    s.add_argument("--thrust-offset", type=finite("--thrust-offset"), default=0.0, help="f, CG to thrust line [m]")
-    s.add_argument("--hull-roughness-um", type=finite("--hull-roughness-um"), default=150.0)
-    s.add_argument("--pitch-radius", type=finite_positive("--pitch-radius"), default=None,
+    # ranges: a planing hull of a boat or a flying boat (Savitsky's laws hold for C_v 0.6-13)
+    s.add_argument("--speed", type=in_range("--speed", 0.01, 150.0, "m/s"), required=True, help="[m/s]")
+    s.add_argument("--mass", type=in_range("--mass", 1.0, 1e6, "kg"), required=True, help="[kg]")
+    s.add_argument("--beam", type=in_range("--beam", 0.1, 20.0, "m"), required=True, help="chine beam [m]")
+    s.add_argument("--lcg", type=in_range("--lcg", 0.01, 100.0, "m"), required=True,
+                   help="CG forward of the transom [m]")
+    s.add_argument("--vcg", type=in_range("--vcg", -20.0, 20.0, "m"), required=True, help="CG above the keel [m]")
+    s.add_argument("--deadrise-deg", type=in_range("--deadrise-deg", 0.0, 44.9, "deg"), required=True)
+    s.add_argument("--thrust-angle-deg", type=in_range("--thrust-angle-deg", -30.0, 30.0, "deg"), default=0.0,
+                   help="ε, thrust line to keel")
+    s.add_argument("--thrust-offset", type=in_range("--thrust-offset", -20.0, 20.0, "m"), default=0.0,
+                   help="f, CG to thrust line [m]")
+    s.add_argument("--hull-roughness-um", type=in_range("--hull-roughness-um", 0.0, 5000.0, "µm",
+                                                           note=" (ITTC's new-hull value is 150 µm)"), default=150.0)
+    s.add_argument("--pitch-radius", type=in_range("--pitch-radius", 0.01, 100.0, "m"), default=None,
                    help="radius of gyration in pitch [m]: adds the heave-pitch stability (eigenvalues, "
                         "with the forebody's added mass)")
     s.add_argument("--json", action="store_true")
@@ -69,8 +74,6 @@ def main(argv=None):
 
     parser = build_parser()
     args = parser.parse_args(argv)
-    if getattr(args, "deadrise_deg", None) is not None and not 0 <= args.deadrise_deg < 45:
-        parser.error(f"--deadrise-deg must lie in [0, 45), got {args.deadrise_deg}")
     try:
         return args.func(args)
     except InputError as err:

@@ -53,3 +53,64 @@ def finite(name):
 def int_at_least(name, lowest):
     """An argparse type: a whole number >= ``lowest``."""
     return checked(name, int, lambda x: x >= lowest, f"be >= {lowest}", what="a whole number")
+
+
+def jsonable(x):
+    """``x`` for a strict JSON writer: every non-finite float becomes None (JSON null), numpy
+    scalars and arrays become Python numbers and lists, recursively through dicts, lists and
+    tuples. A quantity that does not exist (NaN: not reached, or a failed solve) is absent, never
+    ``NaN`` or ``Infinity``, which are not JSON."""
+    import numpy as np
+
+    if isinstance(x, dict):
+        return {k: jsonable(v) for k, v in x.items()}
+    if isinstance(x, (list, tuple)):
+        return [jsonable(v) for v in x]
+    if isinstance(x, np.ndarray):
+        return jsonable(x.tolist())
+    if isinstance(x, np.generic):
+        x = x.item()
+    if isinstance(x, float) and not math.isfinite(x):
+        return None
+    return x
+
+
+def dumps(obj, **kwargs) -> str:
+    """Strict JSON text of ``obj`` (:func:`jsonable`; ``allow_nan=False``)."""
+    import json
+
+    return json.dumps(jsonable(obj), allow_nan=False, **kwargs)
+
+
+def print_json(obj) -> None:
+    """Print ``obj`` as one line of strict JSON (:func:`dumps`)."""
+    print(dumps(obj))
+
+
+def out_directory(name="--out"):
+    """An argparse type for an output directory, checked before any work: an existing path must
+    be a directory, a new one is created (with its parents), and a file must be creatable in it
+    (tried, then removed), so that no run ends in a write error."""
+    def parse(text):
+        import tempfile
+
+        path = Path(text).expanduser()
+        if path.exists() and not path.is_dir():
+            raise argparse.ArgumentTypeError(f"{name} {text} exists and is not a directory; give a directory")
+        try:
+            path.mkdir(parents=True, exist_ok=True)
+            with tempfile.TemporaryFile(dir=path):
+                pass
+        except OSError as err:
+            raise argparse.ArgumentTypeError(f"{name} {text} cannot be written ({err.strerror or err}); "
+                                             "give a directory you can write") from None
+        return text
+
+    return parse
+
+
+def in_range(name, lo, hi, unit="", note=""):
+    """An argparse type: a finite number in [lo, hi] (``unit`` and ``note`` in the message)."""
+    u = f" {unit}" if unit else ""
+    return checked(name, float, lambda x: math.isfinite(x) and lo <= x <= hi, f"lie in [{lo:g}, {hi:g}]{u}",
+                   note=note)

@@ -1,8 +1,13 @@
 """``amphijax hydrostatics``: draft and trim at rest."""
 
-import json
+import sys
 
-from ._common import setup_jax
+from ._common import print_json, setup_jax
+
+
+#: Outputs of the flotation solve (absent when it fails)
+_OF_THE_EQUILIBRIUM = ("cg_altitude_m", "trim_deg", "draft_at_step_m", "immersed_volume_m3", "buoyancy_over_weight",
+                       "buoyancy_moment_Nm", "buoyancy_centre_forward_of_cg_m")
 
 
 def cmd_hydrostatics(args):
@@ -31,10 +36,20 @@ def cmd_hydrostatics(args):
         "static_beam_loading": float(m.mass / (1025.9 * float(ac.hull.beam) ** 3)),
         "converged": bool(fl.converged),
     }
+    afloat = out["converged"]
+    if not afloat:  # a failed flotation's numbers are no equilibrium: absent
+        for k in _OF_THE_EQUILIBRIUM:
+            out[k] = None
+    out["status"] = "afloat" if afloat else "no flotation"
     if args.json:
-        print(json.dumps(out))
-        return 0 if out["converged"] else 1
-    print(f"Hydrostatics at rest: {ac.name}")
-    for k, v in out.items():
-        print(f"  {k:34s} {v:.6g}" if isinstance(v, float) else f"  {k:34s} {v}")
-    return 0 if out["converged"] else 1
+        print_json(out)
+    else:
+        print(f"Hydrostatics at rest: {ac.name}   status: {out['status']}")
+        for k, v in out.items():
+            if k != "status" and v is not None:
+                print(f"  {k:34s} {v:.6g}" if isinstance(v, float) else f"  {k:34s} {v}")
+    if not afloat:
+        print(f"error: no floating equilibrium at rest for {ac.name}: the hull cannot carry "
+              f"{out['mass_kg']:.0f} kg at an upright trim, or its CG lies beyond the hull; check [mass] mass_kg "
+              "and cg_x_m against the hull's size", file=sys.stderr)
+    return 0 if afloat else 1

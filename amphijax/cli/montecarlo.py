@@ -1,6 +1,5 @@
 """``amphijax montecarlo``: N noisy takeoffs, their statistics, histogram and CRN gradient."""
 
-import json
 import math
 import sys
 from pathlib import Path
@@ -9,7 +8,7 @@ import numpy as np
 
 from ..montecarlo import SEA_STATES
 from ..status import Status
-from ._common import checked, fail, int_at_least, setup_jax
+from ._common import checked, dumps, fail, int_at_least, out_directory, print_json, setup_jax
 
 
 
@@ -22,6 +21,11 @@ def _nonnegative_int(name):
     return int_at_least(name, 0)
 
 
+#: Most samples of one study: each sample's results (a few hundred bytes) are held in memory
+MAX_SAMPLES = 10_000_000
+_samples = checked("--samples", int, lambda x: 1 <= x <= MAX_SAMPLES, f"lie in [1, {MAX_SAMPLES:,}]",
+                   what="a whole number", note=" (every sample's results are held in memory; run a larger study "
+                   "as several runs with different --seed)")
 _dvarv = checked("--dvarv", float, lambda x: math.isfinite(x) and 0.0 <= x <= 1.0,
                  "lie in [0, 1] (a variance; the aircraft file's range)")
 _sea_state = checked("--sea-state", int, lambda x: x in SEA_STATES, "be a WMO code 0-6", what="a WMO code 0-6",
@@ -38,7 +42,7 @@ def add_parser(subparsers):
         description="N takeoffs with independent visual-cue noise (sample i uses fold_in(seed, i)). "
                     f"Sea states (WMO code 3700, calm water; only the pilot's cues are noisy): {sea}.")
     m.add_argument("aircraft", nargs="?", default="ag600-class", help="built-in name or .toml path")
-    m.add_argument("--samples", type=_positive_int("--samples"), required=True, help="number of takeoffs N")
+    m.add_argument("--samples", type=_samples, required=True, help="number of takeoffs N")
     noise = m.add_mutually_exclusive_group(required=True)
     noise.add_argument("--dvarv", type=_dvarv, help="cue-noise variance [-]")
     noise.add_argument("--sea-state", type=_sea_state, help="WMO sea-state code 0-6 (mapped to dvarv)")
@@ -53,7 +57,7 @@ def add_parser(subparsers):
     m.add_argument("--lanes", type=_positive_int("--lanes"), default=None,
                    help="takeoffs per compiled call (default 64); results depend on it in the last bits only")
     m.add_argument("--json", action="store_true", help="print one JSON object")
-    m.add_argument("--out", help="directory for montecarlo.png, samples.csv and montecarlo.json")
+    m.add_argument("--out", type=out_directory(), help="directory for montecarlo.png, samples.csv and montecarlo.json")
     d = m.add_argument_group("multi-host (jax.distributed, gloo CPU collectives)")
     d.add_argument("--coordinator", help="coordinator address host:port (process 0 listens there)")
     d.add_argument("--num-processes", type=_positive_int("--num-processes"), help="number of processes")
@@ -106,8 +110,6 @@ def cmd_montecarlo(args):
                 parameter(n)
             except KeyError as err:
                 return fail(f"--design: {err.args[0]}")
-    if args.out is not None and Path(args.out).exists() and not Path(args.out).is_dir():
-        return fail(f"--out {args.out} exists and is not a directory")
     ac = load_aircraft(args.aircraft)
     dvarv = args.dvarv if args.dvarv is not None else sea_state_dvarv(args.sea_state)
     accuracy = None if args.rtol is None else Accuracy(rtol=args.rtol, atol=args.rtol * 1e-2)
@@ -129,10 +131,10 @@ def cmd_montecarlo(args):
                                + [s.num_steps])
         np.savetxt(out / "samples.csv", data, delimiter=",", header=",".join(cols), comments="",
                    fmt=["%d", "%d"] + ["%.17g"] * len(INDICATORS) + ["%d"])  # round-trips float64
-        (out / "montecarlo.json").write_text(json.dumps(summary, indent=2))
+        (out / "montecarlo.json").write_text(dumps(summary, indent=2))
     ok_fraction = summary["status_fractions"][Status.LIFTED_OFF.label]
     if args.json:
-        print(json.dumps(summary))
+        print_json(summary)
         return 0 if ok_fraction > 0 else 1
     print(f"amphijax montecarlo: {ac.name}   N = {args.samples}   dvarv = {dvarv:g}"
           + (f" (sea state {args.sea_state}: {SEA_STATES[args.sea_state][0]})" if args.sea_state is not None else "")

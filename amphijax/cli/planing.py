@@ -1,10 +1,9 @@
 """``amphijax planing``: a steady planing point of a prismatic hull (Savitsky 1964)."""
 
-import json
 import math
 import sys
 
-from ._common import setup_jax
+from ._common import print_json, setup_jax
 
 
 def cmd_planing(args):
@@ -34,12 +33,17 @@ def cmd_planing(args):
     if args.pitch_radius is not None:
         modes = jax.jit(planing_modes)(case, p, jnp.asarray(args.pitch_radius))
         out["pitch_heave_growth_rate_per_s"] = float(modes.growth_rate)
+    converged = bool(p.converged)
+    if not converged:  # the numbers of a failed equilibrium are not a planing point
+        out = {k: None for k in out}
+    out["status"] = "converged" if converged else "did not converge"
     if args.json:
-        print(json.dumps(out))
-    else:
+        print_json(out)
+    elif converged:
         print("Steady planing (Savitsky 1964)")
         for k, v in out.items():
-            print(f"  {k:30s} {v:.6g}")
+            if k != "status":
+                print(f"  {k:30s} {v:.6g}")
         cv = args.speed / math.sqrt(9.80665 * args.beam)
         warn = []
         if not 0.6 <= cv <= 13:
@@ -54,7 +58,8 @@ def cmd_planing(args):
             print("  warning: trim above the Day-Haag porpoising limit")
         if out.get("pitch_heave_growth_rate_per_s", -1.0) > 0:
             print("  warning: the heave-pitch motion is unstable (porpoising; eigenvalues with added mass)")
-    if not bool(p.converged):
-        print("error: the planing equilibrium did not converge", file=sys.stderr)
+    if not converged:
+        print("error: the planing equilibrium did not converge (no trim and draft balance this weight and "
+              "CG at this speed): check --mass against --speed and --beam, and --lcg", file=sys.stderr)
         return 1
     return 0

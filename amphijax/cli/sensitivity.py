@@ -1,9 +1,37 @@
 """``amphijax sensitivity``: gradients of liftoff distance, time and screen distance."""
 
-import json
+import sys
 from pathlib import Path
 
-from ._common import setup_jax
+from ._common import print_json, setup_jax
+
+
+def reached(status) -> list[bool]:
+    """Whether each of the QUANTITIES (liftoff distance, liftoff time, screen distance) exists for
+    a takeoff that ended with ``status``."""
+    from ..status import Status
+
+    return [status.lifted_off, status.lifted_off, status is Status.LIFTED_OFF]
+
+
+def summary(view, v0, values, jac, status, fd=None) -> dict:
+    """The JSON-able report: status, and per quantity its value, gradient and elasticity in file
+    units (and the FD check); a quantity the takeoff did not reach is None (no value, no gradient)."""
+    from ..sensitivity import QUANTITIES
+
+    out = {"status": status.label, "status_detail": status.describe()}
+    for qi, ((q, _), exists) in enumerate(zip(QUANTITIES, reached(status))):
+        if not exists:
+            out[q] = None
+            continue
+        entry = {"value": float(values[qi]), "grad": {n: float(jac[qi, j]) for j, n in enumerate(view.names)}}
+        entry["elasticity"] = {n: float(jac[qi, j] * v0[j] / values[qi]) for j, n in enumerate(view.names)}
+        if fd is not None:
+            entry["fd"] = {n: float(fd[qi, j]) for j, n in enumerate(view.names)}
+            entry["rel_err"] = {n: float(abs(jac[qi, j] - fd[qi, j]) / max(abs(fd[qi, j]), 1e-12))
+                                for j, n in enumerate(view.names)}
+        out[q] = entry
+    return out
 
 
 def cmd_sensitivity(args):
@@ -16,26 +44,27 @@ def cmd_sensitivity(args):
 
     ac = load_aircraft(args.aircraft)
     view, v0, values, jac, status = design_jacobian(ac)
-    fd = finite_difference_jacobian(ac, view, v0) if args.check else None
-    out = {}
-    for qi, (q, unit) in enumerate(QUANTITIES):
-        entry = {"value": float(values[qi]), "grad": {n: float(jac[qi, j]) for j, n in enumerate(view.names)}}
-        entry["elasticity"] = {n: float(jac[qi, j] * v0[j] / values[qi]) for j, n in enumerate(view.names)}
-        if fd is not None:
-            entry["fd"] = {n: float(fd[qi, j]) for j, n in enumerate(view.names)}
-            entry["rel_err"] = {n: float(abs(jac[qi, j] - fd[qi, j]) / max(abs(fd[qi, j]), 1e-12))
-                                for j, n in enumerate(view.names)}
-        out[q] = entry
-    if args.out:
+    status = Status(status)
+    exists = reached(status)
+    fd = finite_difference_jacobian(ac, view, v0) if args.check and any(exists) else None
+    out = summary(view, v0, values, jac, status, fd)
+    if args.out and all(exists):
         from ..plotting import tornado_chart
 
         Path(args.out).mkdir(parents=True, exist_ok=True)
         tornado_chart(view, v0, values, jac, QUANTITIES, Path(args.out) / "tornado.png", ac.name)
+    elif args.out:
+        print(f"note: no tornado chart in {args.out}: the takeoff ended '{status.label}', its gradients do not "
+              "all exist", file=sys.stderr)
     if args.json:
-        print(json.dumps(out))
+        print_json(out)
         return 0 if status == 0 else 1
-    print(f"amphijax sensitivity: {ac.name}   status: {Status(status).label}")
+    print(f"amphijax sensitivity: {ac.name}   status: {status.label}"
+          + (f" ({out['status_detail']})" if out["status_detail"] else ""))
     for qi, (q, unit) in enumerate(QUANTITIES):
+        if not exists[qi]:
+            print(f"\n{q}: not reached (status {status.label}): no value, no gradient")
+            continue
         print(f"\n{q} = {values[qi]:.6g} {unit}")
         print(f"  {'parameter':28s} {'value':>10s} {'gradient':>14s} {'per unit':>12s} {'elasticity':>10s}"
               + (f" {'FD':>14s} {'rel err':>9s}" if fd is not None else ""))

@@ -1,9 +1,8 @@
 """``amphijax takeoff``: one takeoff, its indicators against the flight test, figure and CSV."""
 
-import json
 from pathlib import Path
 
-from ._common import setup_jax
+from ._common import out_directory, print_json, setup_jax
 
 #: Resistance terms of the history summed for the 'no liftoff' explanation [N]
 _RESISTANCE = ("friction", "afterbody_friction", "pressure_drag", "spray", "wave", "aero_drag")
@@ -52,7 +51,7 @@ def cmd_takeoff(args):
                    delimiter=",", header=",".join(cols), comments="", fmt="%.8g")
     code = 0 if status == 0 else 1
     if args.json:
-        print(json.dumps({**{k: ind[k] for k, _, _ in INDICATORS}, "status": status.label, "status_detail": detail}))
+        print_json({**{k: ind[k] for k, _, _ in INDICATORS}, "status": status.label, "status_detail": detail})
         return code
     fitted = set(ac.fitted_indicators)
     print(f"amphijax takeoff: {ac.name}   status: {status.label}" + (f" ({detail})" if detail else ""))
@@ -75,6 +74,6 @@ def add_parser(sub):
     """Register ``amphijax takeoff`` on an argparse subparsers object."""
     t = sub.add_parser("takeoff", help="simulate the takeoff and compare with the flight test")
     t.add_argument("aircraft", nargs="?", default="ag600-class", help="built-in name or .toml path")
-    t.add_argument("--out", help="directory for takeoff.png and history.csv")
+    t.add_argument("--out", type=out_directory(), help="directory for takeoff.png and history.csv")
     t.add_argument("--json", action="store_true", help="print one JSON object of indicators")
     t.set_defaults(func=cmd_takeoff)

@@ -7,11 +7,10 @@ water resistance and thrust over weight (the hump), the wetted length-beam ratio
 pitching-moment budget by term, for each held elevator (:mod:`amphijax.trimtrack`).
 """
 
-import json
 import math
 from pathlib import Path
 
-from ._common import checked, finite, int_at_least, setup_jax
+from ._common import checked, finite, int_at_least, out_directory, print_json, setup_jax
 
 #: (TrimPoint field, label) of the pitching-moment budget, in the order the chart draws them
 BUDGET = (("buoyancy_moment", "forebody buoyancy"), ("planing_moment", "planing lift"),
@@ -32,7 +31,7 @@ def add_parser(sub):
                                                "lie in (0.5, 150] m/s"),
                    help="last speed [m/s] (default 1.2 × the stall speed at C_Lmax)")
     t.add_argument("--points", type=int_at_least("--points", 8), default=120, help="speeds (default 120)")
-    t.add_argument("--out", help="directory for trimtrack.png and trimtrack.csv")
+    t.add_argument("--out", type=out_directory(), help="directory for trimtrack.png and trimtrack.csv")
     t.add_argument("--json", action="store_true", help="print one JSON object")
     t.set_defaults(func=cmd_trimtrack)
 
@@ -55,10 +54,6 @@ def cmd_trimtrack(args):
 
         return fail(f"--points must be <= 2000, got {args.points}")
     out_dir = Path(args.out) if args.out else None
-    if out_dir is not None and out_dir.exists() and not out_dir.is_dir():
-        from ._common import fail
-
-        return fail(f"--out {out_dir}: exists and is not a directory; give a directory")
     p = ac.pilot
     elevators = args.elevator_deg or [float(np.degrees(p.elevator_trim)), float(np.degrees(p.elevator_limit))]
     stall = math.sqrt(2.0 * weight / (RHO_AIR * float(ac.aero.wing_area) * float(ac.aero.lift_max)))
@@ -110,7 +105,7 @@ def cmd_trimtrack(args):
         out_dir.mkdir(parents=True, exist_ok=True)
         written = [_write_csv(out_dir / "trimtrack.csv", summary), _plot(out_dir / "trimtrack.png", summary, ac.name)]
     if args.json:
-        print(json.dumps(summary, allow_nan=False))
+        print_json(summary)
     else:
         print(f"amphijax trimtrack: {ac.name}   throttle {args.throttle:g}   status: {summary['status']}")
         print(f"{'speed [m/s]':>12s}" + "".join(f"  trim@{t['elevator_deg']:g}° [deg]  R/W [-]" for t in tracks))

@@ -1,0 +1,122 @@
+"""Honest CLI outputs: strict JSON with a status in every command, no numbers from failed solves,
+ranges on the planing options, and output paths checked before any work (exit 2, one line)."""
+
+import json
+import math
+
+import numpy as np
+import pytest
+
+import tomli_w
+
+from amphijax.aircraft import aircraft_document
+from amphijax.cli import main
+from amphijax.cli._common import dumps, jsonable
+from amphijax.design import DesignView
+from amphijax.status import Status
+
+
+def strict(text):
+    """Parse one JSON object, refusing NaN and Infinity (not JSON)."""
+    return json.loads(text, parse_constant=lambda c: pytest.fail(f"non-JSON constant {c}"))
+
+
+def test_jsonable_turns_non_finite_into_null():
+    obj = {"a": float("nan"), "b": [1.0, float("inf"), np.float64(-np.inf)], "c": np.asarray([1.0, np.nan]),
+           "d": (np.int64(3), "x"), "e": None}
+    assert jsonable(obj) == {"a": None, "b": [1.0, None, None], "c": [1.0, None], "d": [3, "x"], "e": None}
+    assert strict(dumps(obj))["c"] == [1.0, None]
+
+
+PLANING = ["planing", "--speed", "10", "--mass", "5000", "--beam", "2.5", "--lcg", "3", "--vcg", "0.7",
+           "--deadrise-deg", "20", "--json"]
+
+
+@pytest.mark.parametrize("option, value", [("--speed", "1e308"), ("--beam", "1e-300"), ("--hull-roughness-um", "-150"),
+                                           ("--mass", "1e12"), ("--deadrise-deg", "45"), ("--pitch-radius", "0")])
+def test_planing_ranges(capsys, option, value):
+    """The observed bad inputs (speed 1e308, beam 1e-300 printed Infinity/NaN; roughness -150
+    was accepted) now exit 2 naming the option, before any solve."""
+    args = list(PLANING)
+    if option in args:
+        args[args.index(option) + 1] = value
+    else:
+        args[-1:-1] = [option, value]
+    with pytest.raises(SystemExit) as exc:
+        main(args)
+    assert exc.value.code == 2
+    err = capsys.readouterr().err
+    assert f"{option} must lie in" in err and "Traceback" not in err
+
+
+def test_planing_without_equilibrium_is_null_with_status(capsys):
+    """A case no planing hull balances (1,000 t on a 0.1 m beam at 1 m/s: the solver's root lay
+    at 101° trim with a negative resistance): status 'did not converge', every value null."""
+    args = list(PLANING)
+    for k, v in (("--speed", "1"), ("--mass", "1e6"), ("--beam", "0.1")):
+        args[args.index(k) + 1] = v
+    assert main(args) == 1
+    cap = capsys.readouterr()
+    out = strict(cap.out)
+    assert out["status"] == "did not converge"
+    assert all(v is None for k, v in out.items() if k != "status")
+    assert cap.err.startswith("error: the planing equilibrium did not converge")
+    assert main(PLANING) == 0 and strict(capsys.readouterr().out)["status"] == "converged"
+
+
+def test_hydrostatics_of_an_aircraft_that_does_not_float(tmp_path, capsys, reference_aircraft):
+    """600 t on the reference hull: it printed Infinity, NaN and a trim of 153.9° and exited 1
+    silently; now the flotation's values are null, the status says so and one line explains."""
+    doc = aircraft_document(reference_aircraft)
+    doc["mass"]["mass_kg"] = 6e5
+    path = tmp_path / "heavy.toml"
+    path.write_text(tomli_w.dumps(doc), encoding="utf-8")
+    assert main(["hydrostatics", str(path), "--json"]) == 1
+    cap = capsys.readouterr()
+    out = strict(cap.out)
+    assert out["status"] == "no flotation" and out["trim_deg"] is None and out["cg_altitude_m"] is None
+    assert out["mass_kg"] == 6e5
+    assert cap.err.startswith("error: no floating equilibrium") and "mass_kg" in cap.err
+    assert main(["hydrostatics", "--json"]) == 0
+    ok = strict(capsys.readouterr().out)
+    assert ok["status"] == "afloat" and math.isfinite(ok["trim_deg"])
+
+
+@pytest.mark.parametrize("command", [["takeoff"], ["sensitivity"], ["trimtrack"],
+                                     ["montecarlo", "--samples", "4", "--dvarv", "0.01"]])
+def test_out_that_cannot_be_written_fails_first(tmp_path, capsys, command):
+    """--out to an existing file or below one: exit 2 with one line before any work (it was a
+    traceback after the whole run)."""
+    file = tmp_path / "a-file"
+    file.write_text("x")
+    for target, words in ((file, "exists and is not a directory"), (file / "sub", "cannot be written")):
+        with pytest.raises(SystemExit) as exc:
+            main(command + ["--out", str(target)])
+        assert exc.value.code == 2
+        err = capsys.readouterr().err
+        assert "--out" in err and words in err and "Traceback" not in err
+
+
+def test_montecarlo_samples_are_capped(capsys):
+    with pytest.raises(SystemExit) as exc:
+        main(["montecarlo", "--samples", "100000000000", "--dvarv", "0.01"])
+    assert exc.value.code == 2
+    assert "--samples must lie in [1, 10,000,000]" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("status", list(Status))
+def test_sensitivity_report_has_only_the_quantities_that_exist(reference_aircraft, status):
+    """Each status: the report carries it; a quantity the run did not reach has no value and no
+    gradient (null), the others are numbers; strict JSON throughout."""
+    from amphijax.cli.sensitivity import summary
+
+    view = DesignView(("mass.cg_x_m", "pilot.pitch_gain"))
+    v0 = np.asarray(view.values(reference_aircraft))
+    values = np.array([700.0, 33.0, 1000.0])
+    jac = np.array([[-100.0, -8.0], [-3.0, -0.2], [-120.0, -9.0]])
+    out = strict(dumps(summary(view, v0, values, jac, status)))
+    assert out["status"] == status.label
+    assert (out["liftoff_distance_m"] is None) == (not status.lifted_off)
+    assert (out["screen_distance_m"] is None) == (status is not Status.LIFTED_OFF)
+    if status.lifted_off:
+        assert out["liftoff_distance_m"]["grad"]["mass.cg_x_m"] == -100.0
