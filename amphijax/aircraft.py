@@ -7,6 +7,7 @@ the field descriptions of the Modules (:mod:`amphijax.parameters`): a new parame
 ``param(...)`` line beside its field.
 """
 
+import re
 import tomllib
 from importlib import resources
 from pathlib import Path
@@ -153,10 +154,13 @@ def _resolve(path_or_name) -> tuple[str, str]:
             raise InputError(str(p), "(file)", str(p), "not a file" if p.exists() else "file not found",
                              "give an existing .toml path or a built-in name such as 'ag600-class'")
         try:
-            return str(p), p.read_text(encoding="utf-8")
+            return str(p), p.read_text(encoding="utf-8-sig")  # a byte-order mark is dropped
         except UnicodeDecodeError as err:
             raise InputError(str(p), "(file)", "...", f"not UTF-8 text ({err.reason} at byte {err.start})",
                              "save the file as UTF-8 (TOML files are UTF-8)") from None
+        except OSError as err:
+            raise InputError(str(p), "(file)", str(p), f"cannot be read ({err.strerror or err})",
+                             "check the file's permissions, or copy it somewhere readable") from None
     name = str(path_or_name)
     data = resources.files("amphijax") / "data" / "aircraft" / f"{name}.toml"
     if not data.is_file():
@@ -173,8 +177,30 @@ def read_aircraft_document(path_or_name) -> tuple[str, dict]:
     try:
         doc = tomllib.loads(text)
     except tomllib.TOMLDecodeError as err:
-        raise InputError(source, "(file)", "...", f"not valid TOML ({err})", "fix the TOML syntax") from None
+        raise _toml_error(source, text, err) from None
+    except RecursionError:
+        raise InputError(source, "(file)", "...", "arrays or tables nested too deeply to read",
+                         "an aircraft file nests at most two levels (a table of rows)") from None
+    if not doc:
+        raise InputError(source, "(file)", "(empty)", "the file holds no keys or [sections]",
+                         "start from a built-in aircraft's file (e.g. amphijax/data/aircraft/ag600-class.toml)")
     return source, doc
+
+
+def _toml_error(source, text, err) -> InputError:
+    """The TOML syntax error with the offending line shown, and a duplicate key named."""
+    msg = str(err)
+    m = re.search(r"\(at line (\d+), column (\d+)\)", msg)
+    if not m:
+        return InputError(source, "(file)", "...", f"not valid TOML ({msg})", "fix the TOML syntax")
+    n = int(m.group(1))
+    lines = text.splitlines()
+    line = lines[n - 1].strip() if 0 < n <= len(lines) else ""
+    if msg.startswith("Cannot overwrite a value") or msg.startswith("Cannot declare"):
+        key = line.split("=")[0].strip().strip("[]").strip()
+        return InputError(source, f"line {n}", line, f"duplicate key or table {key!r} (TOML allows each once)",
+                          "delete one of the two, or rename it")
+    return InputError(source, f"line {n}", line, f"not valid TOML ({msg})", "fix the TOML syntax on that line")
 
 
 def _check_hull(source, h):

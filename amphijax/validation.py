@@ -142,6 +142,10 @@ def check_document(source: str, doc: dict, schema: dict[str, dict[str, Field]]) 
     if not isinstance(doc, dict):
         raise InputError(source, "(file)", doc, "not a TOML table", "see the reference aircraft file")
     for section in doc:
+        if section not in schema and not isinstance(doc[section], dict):  # a key above every [section]
+            home = [name for name, fields in schema.items() if section in fields]
+            tip = f"move it under [{home[0]}]" if home else f"put it under its section, one of {sorted(schema)}"
+            raise InputError(source, section, doc[section], "a key above the first [section] header", tip)
         if section not in schema:
             near = difflib.get_close_matches(section, list(schema), n=1)
             tip = f"did you mean [{near[0]}]?" if near else f"valid sections: {sorted(schema)}"

@@ -208,3 +208,18 @@ def test_every_built_in_aircraft_shares_the_hull_generic_coefficients():
         h = load_aircraft(name).hydro
         for attr in generic:
             assert float(getattr(h, attr)) == float(getattr(ref, attr)), (name, attr)
+
+
+def test_unreadable_file_is_a_clear_error(tmp_path, monkeypatch, capsys):
+    """A file that exists but cannot be read (permissions; as root chmod does not stop a read, so
+    the read is made to fail): one line, exit 2, no PermissionError traceback."""
+    path = tmp_path / "locked.toml"
+    path.write_text(REFERENCE.read_text(encoding="utf-8"), encoding="utf-8")
+
+    def refuse(self, *args, **kwargs):
+        raise PermissionError(13, "Permission denied", str(self))
+
+    monkeypatch.setattr(Path, "read_text", refuse)
+    assert cli.main(["hydrostatics", str(path)]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "cannot be read (Permission denied)" in err and "permissions" in err
