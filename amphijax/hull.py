@@ -54,11 +54,12 @@ class Hull(eqx.Module):
         "chine_half_beam_m", "m", kind="array", lo=0, open_lo=True, min_length=11, plausible=(0.01, 10.0),
         hint="half-beams are in metres, not millimetres", doc="chine half-beam at each station")
     deadrise: Float[Array, " n"] = param("deadrise_deg", "deg", kind="array", lo=0, hi=45, open_hi=True,
-                                         min_length=11, doc="local deadrise at each station")
+                                         min_length=11, slip=(1.0, "rad", 57.29578),
+                                         doc="local deadrise at each station")
     step_x: Scalar = param("step_x_m", "m", doc="main step position, hull frame")
     step_depth: Scalar = param("step_depth_m", "m", lo=0, plausible=(0.0, 2.0), hint="step depth is in metres",
                                doc="step depth at the keel")
-    afterbody_keel_angle: Scalar = param("afterbody_keel_angle_deg", "deg", lo=0, hi=20,
+    afterbody_keel_angle: Scalar = param("afterbody_keel_angle_deg", "deg", lo=0, hi=20, slip=(0.35, "rad", 57.29578),
                                          doc="afterbody keel angle to the forebody keel")
     bow_curve_start_x: Scalar = param("bow_curve_start_x_m", "m",
                                       doc="where the forebody keel starts to curve up (L_b of Eq. 8 ends)")

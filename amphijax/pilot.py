@@ -38,7 +38,8 @@ class Pilot(eqx.Module):
     reference_speed: Float[Array, " k"] = param("pitch_reference_speed_mps", "m/s", kind="array", lo=0,
                                                 min_length=3, doc="pitch-reference table speeds")
     reference_pitch: Float[Array, " k"] = param("pitch_reference_deg", "deg", kind="array", lo=-5, hi=20,
-                                                min_length=3, doc="θ_r(V), the pitch reference")
+                                                min_length=3, slip=(0.35, "rad", 57.29578),
+                                                doc="θ_r(V), the pitch reference")
     throttle_ramp_time: Scalar = param("throttle_ramp_time_s", "s", lo=0, open_lo=True,
                                        doc="idle to full power")
     throttle_reduce_time: Scalar = param("throttle_reduce_time_s", "s", lo=0, open_lo=True,

@@ -8,6 +8,7 @@ hint.
 
 import difflib
 import math
+import warnings
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -43,6 +44,7 @@ class Field:
     doc: str = ""
     plausible: tuple | None = None  # (low, high): outside, a units hint
     hint: str = ""  # what an implausible value probably means
+    slip: tuple | None = None  # (below, unit, factor): 0 < max|x| < below looks like a value in that unit
     choices: tuple = field(default_factory=tuple)
     min_length: int = 0
     key: str = ""  # the file key (set by amphijax.parameters.param)
@@ -87,8 +89,33 @@ def _check_number(source, where, x, f: Field):
                          f"check the units: {f.hint}" if f.hint else "check the units")
 
 
+class UnitsWarning(UserWarning):
+    """A value inside its range whose magnitude looks like another unit (a likely units slip)."""
+
+
+def _check_slip(source, where, value, f: Field):
+    """Warn when every value is that small: 0 < max|x| < below (``Field.slip``) looks like
+    ``unit``, and say what it would be in the file's unit. A warning, not an error: such values
+    can be meant (a nearly flat bottom), but a deadrise of 0.38 is far more often radians."""
+    below, unit, factor = f.slip
+    m = float(np.max(np.abs(np.asarray(value, dtype=float)))) if np.size(value) else 0.0
+    if 0.0 < m < below:
+        x = np.asarray(value, dtype=float)
+        shown = f"{float(x):g}" if x.ndim == 0 else f"max {m:g}"
+        warnings.warn(f"{source}: {where} = {shown} {f.unit}: looks like {unit} "
+                      f"({shown} {unit} = {m * factor:.4g} {f.unit}); if so, write it in {f.unit}",
+                      UnitsWarning, stacklevel=3)
+
+
 def check_value(source: str, where: str, x, f: Field):
     """Validate one value against its field; return it converted (floats, numpy arrays)."""
+    value = _check_value(source, where, x, f)
+    if f.slip is not None and f.kind in ("float", "array"):
+        _check_slip(source, where, value, f)
+    return value
+
+
+def _check_value(source: str, where: str, x, f: Field):
     if f.kind == "float":
         _check_number(source, where, x, f)
         return float(x)

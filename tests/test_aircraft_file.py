@@ -223,3 +223,37 @@ def test_unreadable_file_is_a_clear_error(tmp_path, monkeypatch, capsys):
     assert cli.main(["hydrostatics", str(path)]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "cannot be read (Permission denied)" in err and "permissions" in err
+
+
+@pytest.mark.parametrize("section, key, convert, words", [
+    ("hull", "deadrise_deg", np.radians, "looks like rad"),
+    ("pilot", "pitch_reference_deg", np.radians, "looks like rad"),
+    ("hull", "afterbody_keel_angle_deg", np.radians, "looks like rad"),
+    ("hydrodynamics", "hull_roughness_um", lambda um: um * 1e-6, "looks like m"),
+])
+def test_likely_units_slips_warn_with_the_value_in_the_file_unit(tmp_path, capsys, section, key, convert, words):
+    """Deadrise, a pitch reference or a keel angle written in radians, roughness in metres: each
+    inside its range (so no error) but far more likely a slip: a warning naming the key and the
+    value in the file's unit. The built-in aircraft warn of nothing."""
+    import warnings
+
+    import tomli_w
+
+    from amphijax.aircraft import aircraft_document, build_aircraft
+    from amphijax.validation import UnitsWarning
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", UnitsWarning)
+        reference = load_aircraft("ag600-class")
+        load_aircraft("icon-a5")
+    doc = aircraft_document(reference)
+    doc[section][key] = (np.asarray(convert(np.asarray(doc[section][key], dtype=float)))).tolist()
+    expect_file_unit = np.max(np.abs(np.asarray(aircraft_document(reference)[section][key])))
+    with pytest.warns(UnitsWarning, match=rf"\[{section}\] {key}.*{words}") as rec:
+        build_aircraft("slip", doc)
+    assert f"{expect_file_unit:.4g}" in str(rec[0].message)
+    path = tmp_path / "slip.toml"
+    path.write_text(tomli_w.dumps(doc), encoding="utf-8")
+    assert cli.main(["hydrostatics", str(path), "--json"]) == 0
+    err = capsys.readouterr().err
+    assert err.startswith(f"warning: {path}: [{section}] {key}") and words in err

@@ -68,12 +68,30 @@ def build_parser():
     return p
 
 
+def _show_units_warnings():
+    """Print each likely units slip of an aircraft file as one ``warning: ...`` line on stderr."""
+    import warnings
+
+    from ..validation import UnitsWarning
+
+    plain = warnings.showwarning
+
+    def show(message, category, filename, lineno, file=None, line=None):
+        if issubclass(category, UnitsWarning):
+            print(f"warning: {message}", file=sys.stderr)
+        else:
+            plain(message, category, filename, lineno, file, line)
+
+    warnings.showwarning = show
+
+
 def main(argv=None):
     """The ``amphijax`` command; returns the exit code (2 for bad input, with one line)."""
     from ..validation import InputError
 
     parser = build_parser()
     args = parser.parse_args(argv)
+    _show_units_warnings()
     try:
         return args.func(args)
     except InputError as err:

@@ -36,6 +36,7 @@ class HydroCoefficients(eqx.Module):
     bow_coefficient: Scalar = param("bow_coefficient_deg", "deg", lo=-20, hi=20, doc="k_b of Eq. 8")
     pitch_damping: Scalar = param("pitch_damping_cmqw", lo=-100, hi=0, doc="C_mqw of Eq. 18, negative")
     hull_roughness: Scalar = param("hull_roughness_um", "um", lo=0, hi=2000, required=False, default=150.0,
+                                   slip=(1.0, "m", 1e6),
                                    doc="equivalent sand roughness k_s of the hull")
     wave_factor: Scalar = param("wave_resistance_factor", lo=0, hi=10, required=False, default=1.0,
                                 doc="factor on Michell's R_wa (thin-ship theory under-predicts beamy hulls)")
