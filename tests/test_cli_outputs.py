@@ -120,3 +120,39 @@ def test_sensitivity_report_has_only_the_quantities_that_exist(reference_aircraf
     assert (out["screen_distance_m"] is None) == (status is not Status.LIFTED_OFF)
     if status.lifted_off:
         assert out["liftoff_distance_m"]["grad"]["mass.cg_x_m"] == -100.0
+
+
+def test_a_file_is_written_whole_or_not_at_all(tmp_path):
+    """``written``: the file appears only when its writer finishes; an exception (or Ctrl-C)
+    inside leaves neither the file nor the temporary one."""
+    from amphijax.cli._common import written
+
+    target = tmp_path / "history.csv"
+    with pytest.raises(KeyboardInterrupt):
+        with written(target) as tmp:
+            tmp.write_text("half a fi")
+            assert tmp.suffix == ".csv" and tmp.parent == tmp_path
+            raise KeyboardInterrupt
+    assert list(tmp_path.iterdir()) == []
+    with written(target) as tmp:
+        tmp.write_text("a,b\n")
+    assert target.read_text() == "a,b\n" and list(tmp_path.iterdir()) == [target]
+
+
+def test_ctrl_c_exits_130_with_one_line(monkeypatch, capsys):
+    def interrupted(args):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr("amphijax.cli.cmd_hydrostatics", interrupted)  # build_parser binds it at each call
+    assert main(["hydrostatics"]) == 130
+    assert capsys.readouterr().err == "interrupted\n"
+
+
+def test_checking_out_leaves_no_directory_behind(tmp_path):
+    """The parser tries a new --out and undoes it: only the process that writes creates it (in a
+    multi-process Monte Carlo, process 0)."""
+    from amphijax.cli._common import out_directory
+
+    target = tmp_path / "new" / "deeper"
+    assert out_directory()(str(target)) == str(target)
+    assert list(tmp_path.iterdir()) == []

@@ -203,11 +203,9 @@ def test_cli_bad_options_exit_2(argv, capsys):
     assert err.startswith("amphijax montecarlo: error:")
 
 
-def test_cli_bad_values_after_parsing_exit_2(capsys, tmp_path):
-    f = tmp_path / "file"
-    f.write_text("x")
+def test_cli_bad_values_after_parsing_exit_2(capsys):
+    # (an --out that cannot be written is refused by the parser: tests/test_cli_outputs.py)
     for extra, msg in ((["--design", "mass.cg_x_m,wingspan"], "unknown design parameter"),
-                       (["--out", str(f)], "not a directory"),
                        (["--coordinator", "localhost"], "go together")):
         args = _parser().parse_args(["montecarlo", "--samples", "4", "--dvarv", "0.05"] + extra)
         assert cmd_montecarlo(args) == 2

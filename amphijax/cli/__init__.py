@@ -99,4 +99,9 @@ def main(argv=None):
             raise
         print(f"error: {err}", file=sys.stderr)
         return 2
+    except KeyboardInterrupt:  # Ctrl-C: one line, the shell's code for SIGINT; no partial files
+        if args.debug:
+            raise
+        print("interrupted", file=sys.stderr)
+        return 130
 

@@ -1,6 +1,7 @@
 """What every command shares: JAX set-up, argument parsers, the error line."""
 
 import argparse
+import contextlib
 import math
 import os
 import sys
@@ -89,14 +90,21 @@ def print_json(obj) -> None:
 
 def out_directory(name="--out"):
     """An argparse type for an output directory, checked before any work: an existing path must
-    be a directory, a new one is created (with its parents), and a file must be creatable in it
-    (tried, then removed), so that no run ends in a write error."""
+    be a directory, and a file must be creatable in it, or for a new path the directory must be
+    creatable (both tried, then undone: the files' writer creates the directory, and only the
+    process that writes does)."""
     def parse(text):
+        import shutil
         import tempfile
 
         path = Path(text).expanduser()
         if path.exists() and not path.is_dir():
             raise argparse.ArgumentTypeError(f"{name} {text} exists and is not a directory; give a directory")
+        first_new = None
+        for p in [path, *path.absolute().parents]:
+            if p.exists():
+                break
+            first_new = p
         try:
             path.mkdir(parents=True, exist_ok=True)
             with tempfile.TemporaryFile(dir=path):
@@ -104,6 +112,9 @@ def out_directory(name="--out"):
         except OSError as err:
             raise argparse.ArgumentTypeError(f"{name} {text} cannot be written ({err.strerror or err}); "
                                              "give a directory you can write") from None
+        finally:
+            if first_new is not None and first_new.is_dir():
+                shutil.rmtree(first_new, ignore_errors=True)
         return text
 
     return parse
@@ -114,3 +125,19 @@ def in_range(name, lo, hi, unit="", note=""):
     u = f" {unit}" if unit else ""
     return checked(name, float, lambda x: math.isfinite(x) and lo <= x <= hi, f"lie in [{lo:g}, {hi:g}]{u}",
                    note=note)
+
+
+@contextlib.contextmanager
+def written(path):
+    """Write a file whole or not at all: yields a temporary name beside ``path`` (same suffix,
+    so that writers that read it, such as matplotlib, pick the format), renamed to ``path`` when
+    the block succeeds and removed when it does not (an error or Ctrl-C leaves no partial file
+    that looks complete)."""
+    path = Path(path)
+    tmp = path.with_name(f".{path.stem}.part{path.suffix}")
+    try:
+        yield tmp
+        os.replace(tmp, path)
+    finally:
+        if tmp.exists():
+            tmp.unlink()

@@ -8,7 +8,7 @@ import numpy as np
 
 from ..montecarlo import SEA_STATES
 from ..status import Status
-from ._common import checked, dumps, fail, int_at_least, out_directory, print_json, setup_jax
+from ._common import checked, dumps, fail, int_at_least, out_directory, print_json, setup_jax, written
 
 
 
@@ -124,14 +124,17 @@ def cmd_montecarlo(args):
     if args.out and lead:
         out = Path(args.out)
         out.mkdir(parents=True, exist_ok=True)
-        histogram_figure(res, out / "montecarlo.png", title=f"{ac.name} Monte-Carlo takeoffs")
+        with written(out / "montecarlo.png") as tmp:
+            histogram_figure(res, tmp, title=f"{ac.name} Monte-Carlo takeoffs")
         s = res.samples
         cols = ["sample", "status"] + [a for _, a, _, _ in INDICATORS] + ["num_steps"]
         data = np.column_stack([np.arange(len(s)), s.status] + [getattr(s, a) for _, a, _, _ in INDICATORS]
                                + [s.num_steps])
-        np.savetxt(out / "samples.csv", data, delimiter=",", header=",".join(cols), comments="",
-                   fmt=["%d", "%d"] + ["%.17g"] * len(INDICATORS) + ["%d"])  # round-trips float64
-        (out / "montecarlo.json").write_text(dumps(summary, indent=2))
+        with written(out / "samples.csv") as tmp:
+            np.savetxt(tmp, data, delimiter=",", header=",".join(cols), comments="",
+                       fmt=["%d", "%d"] + ["%.17g"] * len(INDICATORS) + ["%d"])  # round-trips float64
+        with written(out / "montecarlo.json") as tmp:
+            tmp.write_text(dumps(summary, indent=2))
     ok_fraction = summary["status_fractions"][Status.LIFTED_OFF.label]
     if args.json:
         print_json(summary)

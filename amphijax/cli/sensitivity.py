@@ -3,7 +3,7 @@
 import sys
 from pathlib import Path
 
-from ._common import print_json, setup_jax
+from ._common import print_json, setup_jax, written
 
 
 def reached(status) -> list[bool]:
@@ -52,7 +52,8 @@ def cmd_sensitivity(args):
         from ..plotting import tornado_chart
 
         Path(args.out).mkdir(parents=True, exist_ok=True)
-        tornado_chart(view, v0, values, jac, QUANTITIES, Path(args.out) / "tornado.png", ac.name)
+        with written(Path(args.out) / "tornado.png") as tmp:
+            tornado_chart(view, v0, values, jac, QUANTITIES, tmp, ac.name)
     elif args.out:
         print(f"note: no tornado chart in {args.out}: the takeoff ended '{status.label}', its gradients do not "
               "all exist", file=sys.stderr)
@@ -74,4 +75,6 @@ def cmd_sensitivity(args):
             if fd is not None:
                 line += f" {fd[qi, j]:14.6g} {out[q]['rel_err'][n]:9.2e}"
             print(line)
+    if args.out and all(exists):
+        print(f"wrote {Path(args.out) / 'tornado.png'}")
     return 0 if status == 0 else 1

@@ -2,7 +2,7 @@
 
 from pathlib import Path
 
-from ._common import out_directory, print_json, setup_jax
+from ._common import out_directory, print_json, setup_jax, written
 
 #: Resistance terms of the history summed for the 'no liftoff' explanation [N]
 _RESISTANCE = ("friction", "afterbody_friction", "pressure_drag", "spray", "wave", "aero_drag")
@@ -45,10 +45,12 @@ def cmd_takeoff(args):
 
         out = Path(args.out)
         out.mkdir(parents=True, exist_ok=True)
-        takeoff_figure(hist, ind, ref, out / "takeoff.png", title=f"{ac.name} water takeoff")
+        with written(out / "takeoff.png") as tmp:
+            takeoff_figure(hist, ind, ref, tmp, title=f"{ac.name} water takeoff")
         cols = [k for k in hist if np.ndim(hist[k]) == 1]
-        np.savetxt(out / "history.csv", np.column_stack([hist[k].astype(float) for k in cols]),
-                   delimiter=",", header=",".join(cols), comments="", fmt="%.8g")
+        with written(out / "history.csv") as tmp:
+            np.savetxt(tmp, np.column_stack([hist[k].astype(float) for k in cols]),
+                       delimiter=",", header=",".join(cols), comments="", fmt="%.8g")
     code = 0 if status == 0 else 1
     if args.json:
         print_json({**{k: ind[k] for k, _, _ in INDICATORS}, "status": status.label, "status_detail": detail})

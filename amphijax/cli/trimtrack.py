@@ -10,7 +10,7 @@ pitching-moment budget by term, for each held elevator (:mod:`amphijax.trimtrack
 import math
 from pathlib import Path
 
-from ._common import checked, finite, int_at_least, out_directory, print_json, setup_jax
+from ._common import checked, finite, int_at_least, out_directory, print_json, setup_jax, written
 
 #: (TrimPoint field, label) of the pitching-moment budget, in the order the chart draws them
 BUDGET = (("buoyancy_moment", "forebody buoyancy"), ("planing_moment", "planing lift"),
@@ -132,9 +132,8 @@ def _write_csv(path, summary):
     lines = [",".join(cols)]
     for i in range(len(summary["speed_mps"])):
         lines.append(",".join("" if r[i] is None else repr(r[i]) for r in rows))
-    tmp = path.with_suffix(".csv.part")
-    tmp.write_text("\n".join(lines) + "\n")
-    tmp.replace(path)
+    with written(path) as tmp:
+        tmp.write_text("\n".join(lines) + "\n")
     return path
 
 
@@ -178,8 +177,7 @@ def _plot(path, summary, name):
         a.legend(fontsize=7)
     fig.suptitle(f"{name}: trim track at throttle {summary['throttle']:g}")
     fig.tight_layout()
-    tmp = path.with_suffix(".part.png")
-    fig.savefig(tmp, dpi=110)
+    with written(path) as tmp:
+        fig.savefig(tmp, dpi=110)
     plt.close(fig)
-    tmp.replace(path)
     return path
