@@ -43,7 +43,7 @@ class Status(enum.IntEnum):
         return self in (Status.LIFTED_OFF, Status.NO_SCREEN)
 
     def describe(self, *, speed_mps=None, resistance_n=None, thrust_n=None, end_time_s=None) -> str:
-        """One line on why the takeoff did not end well ('' when it lifted off).
+        """One line on why the takeoff did not end well and what to change ('' when it lifted off).
 
         For :attr:`NO_LIFTOFF`, the speed reached [m/s], the water and air resistance [N] against
         the thrust [N] there and the end time [s] are given when known.
@@ -51,9 +51,11 @@ class Status(enum.IntEnum):
         if self is Status.LIFTED_OFF:
             return ""
         if self is Status.NO_LIFTOFF and speed_mps is not None:
-            return (f"reached {speed_mps:.1f} m/s by {end_time_s:g} s; water and air resistance "
+            what = (f"reached {speed_mps:.1f} m/s by {end_time_s:g} s; water and air resistance "
                     f"{resistance_n / 1e3:.0f} kN against thrust {thrust_n / 1e3:.0f} kN there")
-        return self.message
+        else:
+            what = self.message
+        return f"{what}: {self.advice}"
 
 
 #: Labels by integer value, for tables of many takeoffs.

@@ -156,3 +156,13 @@ def test_checking_out_leaves_no_directory_behind(tmp_path):
     target = tmp_path / "new" / "deeper"
     assert out_directory()(str(target)) == str(target)
     assert list(tmp_path.iterdir()) == []
+
+
+def test_every_failure_says_what_happened_and_what_to_change():
+    assert Status.LIFTED_OFF.describe() == ""
+    for status in list(Status)[1:]:
+        line = status.describe()
+        assert line == f"{status.message}: {status.advice}" and status.advice and "\n" not in line
+    detail = Status.NO_LIFTOFF.describe(speed_mps=30.0, resistance_n=5e4, thrust_n=4e4, end_time_s=60.0)
+    assert detail.startswith("reached 30.0 m/s by 60 s") and "50 kN against thrust 40 kN" in detail
+    assert detail.endswith(Status.NO_LIFTOFF.advice)
