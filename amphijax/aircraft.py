@@ -119,6 +119,11 @@ class Aircraft(eqx.Module):
     propulsion: Propulsion = eqx.field(metadata={"section": "propulsion"})
     pilot: Pilot = eqx.field(metadata={"section": "pilot"})
     run: RunConditions = eqx.field(metadata={"section": "run"})
+    flight_test: str = param("flight_test", kind="str", static=True, required=False, default="",
+                             choices=("", "wang2020"),
+                             doc="the packaged flight test this aircraft reproduces "
+                                 "(amphijax/data/flight_test/NAME.toml), compared with in the takeoff table; "
+                                 "empty: none")
     calibrated: tuple = eqx.field(static=True, default=())  # design names fitted to the flight test
     fitted_indicators: tuple = eqx.field(static=True, default=())  # indicators they were fitted to
 
@@ -377,7 +382,8 @@ def build_aircraft(source: str, doc: dict) -> Aircraft:
     v = check_document(source, doc, SCHEMA)
     _check_consistency(source, v)
     parts = {attr: _build_module(cls, v[section]) for section, (attr, cls) in sections().items()}
-    return Aircraft(name=v["aircraft"]["name"], **parts, calibrated=tuple(cal.get("calibrated", ())),
+    return Aircraft(name=v["aircraft"]["name"], flight_test=v["aircraft"]["flight_test"], **parts,
+                    calibrated=tuple(cal.get("calibrated", ())),
                     fitted_indicators=tuple(cal.get("fitted_indicators", ())))
 
 
@@ -392,7 +398,7 @@ def load_aircraft(path_or_name) -> Aircraft:
 
 def aircraft_document(ac: Aircraft) -> dict:
     """The TOML document (file units) of an :class:`Aircraft`, every described field written."""
-    doc = {"aircraft": {"name": ac.name}}
+    doc = {"aircraft": {"name": ac.name} | ({"flight_test": ac.flight_test} if ac.flight_test else {})}
     for section, (attr, cls) in sections().items():
         part = getattr(ac, attr)
         doc[section] = {f.key: to_file_value(f, getattr(part, name)) for name, f in described_fields(cls)

@@ -22,9 +22,10 @@ INDICATORS = (
 )
 
 
-def flight_test() -> dict:
-    """The paper's flight-test and simulation numbers (amphijax/data/flight_test/wang2020.toml)."""
-    text = (resources.files("amphijax") / "data" / "flight_test" / "wang2020.toml").read_text()
+def flight_test(name: str = "wang2020") -> dict:
+    """A packaged flight test's numbers (amphijax/data/flight_test/NAME.toml; ``wang2020``: the
+    paper's flight test and its own simulation)."""
+    text = (resources.files("amphijax") / "data" / "flight_test" / f"{name}.toml").read_text(encoding="utf-8")
     return tomllib.loads(text)
 
 

@@ -5,31 +5,16 @@ import numpy as np
 
 def takeoff_figure(hist, ind, reference, path, title="amphijax water takeoff"):
     """Velocity, altitude, distance, pitch, pitch rate, n_x, n_y, elevator and throttle vs time,
-    with the flight-test values the paper states marked (Wang et al. 2020, Fig. 7). The load-factor
-    panels also draw the flight-path readings (dashed), which bracket the test's n_x peak with the
-    body-axis ones."""
+    with the flight-test values the paper states marked (Wang et al. 2020, Fig. 7; ``reference``
+    None: no marks, for an aircraft without a flight test). The load-factor panels also draw the
+    flight-path readings (dashed), which bracket the test's n_x peak with the body-axis ones."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    ft = reference["flight_test"]
-    pts = reference.get("history_points", {})
     t = hist["time"]
-    panels = [
-        ("velocity [m/s]", hist["speed"],
-         [(ft["liftoff_time_s"], ft["liftoff_velocity_mps"]), (ft["screen_time_s"], ft["screen_velocity_mps"])]),
-        ("CG altitude [m]", hist["altitude"], []),
-        ("distance [m]", hist["distance"], [(ft["liftoff_time_s"], ft["liftoff_distance_m"])]),
-        ("pitch [deg]", np.degrees(hist["pitch"]),
-         [(ft["pitch_peak_time_s"], ft["pitch_peak_deg"]), (ft["liftoff_time_s"], ft["pitch_liftoff_deg"])]),
-        ("pitch rate [deg/s]", np.degrees(hist["pitch_rate"]), []),
-        ("load factor n_x, body axis [-]", hist["nx"],
-         [tuple(p) for p in pts.get("nx", [])] + [(ft["nx_max_time_s"], ft["nx_max"])], hist.get("nx_flight_path")),
-        ("load factor n_y, body normal [-]", hist["ny"], [(18.0, ft["ny_min"])], hist.get("ny_flight_path")),
-        ("elevator, nose-up + [deg]", np.degrees(hist["elevator"]), [tuple(p) for p in pts.get("elevator_deg", [])]),
-        ("throttle [-]", hist["throttle"], [tuple(p) for p in pts.get("throttle", [])]),
-    ]
+    panels = _panels(hist, reference)
     fig, axes = plt.subplots(3, 3, figsize=(14, 10), sharex=True)
     for ax, (label, y, marks, *dashed) in zip(axes.flat, panels):
         ax.plot(t, y, label="amphijax")
@@ -55,6 +40,35 @@ def takeoff_figure(hist, ind, reference, path, title="amphijax water takeoff"):
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
+
+
+def _panels(hist, reference):
+    """(label, series, flight-test marks[, dashed series]) of each panel; no marks without a
+    reference."""
+    if reference is None:
+        hist_only = [("velocity [m/s]", hist["speed"]), ("CG altitude [m]", hist["altitude"]),
+                     ("distance [m]", hist["distance"]), ("pitch [deg]", np.degrees(hist["pitch"])),
+                     ("pitch rate [deg/s]", np.degrees(hist["pitch_rate"])),
+                     ("load factor n_x, body axis [-]", hist["nx"], hist.get("nx_flight_path")),
+                     ("load factor n_y, body normal [-]", hist["ny"], hist.get("ny_flight_path")),
+                     ("elevator, nose-up + [deg]", np.degrees(hist["elevator"])), ("throttle [-]", hist["throttle"])]
+        return [(p[0], p[1], [], *p[2:]) for p in hist_only]
+    ft = reference["flight_test"]
+    pts = reference.get("history_points", {})
+    return [
+        ("velocity [m/s]", hist["speed"],
+         [(ft["liftoff_time_s"], ft["liftoff_velocity_mps"]), (ft["screen_time_s"], ft["screen_velocity_mps"])]),
+        ("CG altitude [m]", hist["altitude"], []),
+        ("distance [m]", hist["distance"], [(ft["liftoff_time_s"], ft["liftoff_distance_m"])]),
+        ("pitch [deg]", np.degrees(hist["pitch"]),
+         [(ft["pitch_peak_time_s"], ft["pitch_peak_deg"]), (ft["liftoff_time_s"], ft["pitch_liftoff_deg"])]),
+        ("pitch rate [deg/s]", np.degrees(hist["pitch_rate"]), []),
+        ("load factor n_x, body axis [-]", hist["nx"],
+         [tuple(p) for p in pts.get("nx", [])] + [(ft["nx_max_time_s"], ft["nx_max"])], hist.get("nx_flight_path")),
+        ("load factor n_y, body normal [-]", hist["ny"], [(18.0, ft["ny_min"])], hist.get("ny_flight_path")),
+        ("elevator, nose-up + [deg]", np.degrees(hist["elevator"]), [tuple(p) for p in pts.get("elevator_deg", [])]),
+        ("throttle [-]", hist["throttle"], [tuple(p) for p in pts.get("throttle", [])]),
+    ]
 
 
 def tornado_chart(view, values, quantities, jacobian, names_units, path, aircraft_name):

@@ -166,3 +166,20 @@ def test_every_failure_says_what_happened_and_what_to_change():
     detail = Status.NO_LIFTOFF.describe(speed_mps=30.0, resistance_n=5e4, thrust_n=4e4, end_time_s=60.0)
     assert detail.startswith("reached 30.0 m/s by 60 s") and "50 kN against thrust 40 kN" in detail
     assert detail.endswith(Status.NO_LIFTOFF.advice)
+
+
+@pytest.mark.slow
+def test_takeoff_compares_only_with_the_aircrafts_own_flight_test(tmp_path, capsys):
+    """The ICON A5 names no flight test: its takeoff table shows amphijax's indicators alone (it
+    once scored them against the AG600-class test), and its figure has no flight-test marks; the
+    reference names wang2020 and keeps the comparison."""
+    import amphijax
+
+    assert amphijax.load_aircraft("ag600-class").flight_test == "wang2020"
+    assert amphijax.load_aircraft("icon-a5").flight_test == ""
+    code = main(["takeoff", "icon-a5", "--out", str(tmp_path)])
+    out = capsys.readouterr().out
+    assert code in (0, 1)
+    assert "no flight test named" in out and "flight test" not in out.split("\n", 2)[2]
+    assert "paper sim" not in out
+    assert (tmp_path / "takeoff.png").stat().st_size > 10_000 and (tmp_path / "history.csv").exists()

@@ -38,8 +38,7 @@ def cmd_takeoff(args):
     status = run.status
     detail = status_detail(ac, run)
     hist = run.history
-    ref = flight_test()
-    ft, ps = ref["flight_test"], ref["paper_simulation"]
+    ref = flight_test(ac.flight_test) if ac.flight_test else None  # compare only with this aircraft's own test
     if args.out:
         from ..plotting import takeoff_figure
 
@@ -55,8 +54,25 @@ def cmd_takeoff(args):
     if args.json:
         print_json({**{k: ind[k] for k, _, _ in INDICATORS}, "status": status.label, "status_detail": detail})
         return code
-    fitted = set(ac.fitted_indicators)
     print(f"amphijax takeoff: {ac.name}   status: {status.label}" + (f" ({detail})" if detail else ""))
+    if ref is None:
+        print("(no flight test named in the aircraft file's [aircraft] flight_test: amphijax's indicators alone)")
+        for key, label, unit in INDICATORS:
+            shown = "-" if ind[key] is None else f"{ind[key]:.4g}"
+            print(f"{label + ' [' + unit + ']':38s} {shown:>10s}")
+    else:
+        _comparison(ac, ind, ref)
+    if args.out:
+        print(f"wrote {Path(args.out) / 'takeoff.png'} and {Path(args.out) / 'history.csv'}")
+    return code
+
+
+def _comparison(ac, ind, ref):
+    """The indicator table against the aircraft's flight test and the paper's simulation."""
+    from ..indicators import INDICATORS
+
+    ft, ps = ref["flight_test"], ref["paper_simulation"]
+    fitted = set(ac.fitted_indicators)
     print(f"{'indicator':38s} {'flight test':>11s} {'paper sim':>10s} {'amphijax':>10s} {'error %':>8s}  role")
     for key, label, unit in INDICATORS:
         role = "fitted" if key in fitted else "predicted"
@@ -67,9 +83,6 @@ def cmd_takeoff(args):
         print(f"{label + ' [' + unit + ']':38s} {ft[key]:11.4g} {ps[key]:10.4g} {ind[key]:10.4g} {err:8.2f}  {role}")
     if ac.calibrated:
         print(f"calibrated coefficients: {', '.join(ac.calibrated)}")
-    if args.out:
-        print(f"wrote {Path(args.out) / 'takeoff.png'} and {Path(args.out) / 'history.csv'}")
-    return code
 
 
 def add_parser(sub):
