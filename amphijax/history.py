@@ -56,13 +56,13 @@ def record_state(t, y, args) -> dict:
     return variables(unpack(y))
 
 
-def finite_histories(time, records, liftoff_time) -> dict[str, np.ndarray]:
+def finite_histories(time, records, water_end_time) -> dict[str, np.ndarray]:
     """The saved rows that were reached, as NumPy arrays: ``time``, every record and
-    ``on_water`` (before liftoff)."""
+    ``on_water`` (before the water run ended [s]: the liftoff, or where a failed run stopped)."""
     t = np.asarray(time)
     ok = np.isfinite(t)
     out = {"time": t[ok]}
     order = [k for k in NAMES + FORCE_COLUMNS if k in records]  # jax.tree.map sorts the dict's keys
     out.update({k: np.asarray(records[k])[ok] for k in order})
-    out["on_water"] = out["time"] < float(liftoff_time)
+    out["on_water"] = out["time"] < float(water_end_time)
     return out

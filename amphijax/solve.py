@@ -40,8 +40,13 @@ DT0 = 0.02  # first trial step of the adaptive solves [s]
 class TakeoffResult(eqx.Module):
     """Outcome of one takeoff. Times [s], distances [m], speeds [m/s], angles [rad].
 
-    ``status`` is the integer value of a :class:`amphijax.status.Status`; the liftoff and screen
-    quantities exist only for the statuses that reach them (see :mod:`amphijax.status`).
+    ``status`` is the integer value of a :class:`amphijax.status.Status`. The liftoff and screen
+    quantities exist only for the statuses that reach them, and are NaN otherwise: ``liftoff_*``
+    unless the run lifted off (status 'lifted off' or 'no screen height'), ``screen_*`` unless it
+    reached the screen ('lifted off'); so a failed run never returns a number that looks like a
+    result. Their derivatives there are zero (a ``jnp.where``): check the status before using a
+    gradient. ``max_speed`` and ``liftoff_state`` (the state at liftoff, or where the water run
+    ended) always exist.
     """
 
     status: jax.Array
@@ -53,6 +58,7 @@ class TakeoffResult(eqx.Module):
     screen_distance: jax.Array
     screen_speed: jax.Array
     max_speed: jax.Array  # highest speed on the water [m/s]: over the history when one is saved, else at its end
+    water_end_time: jax.Array  # when the water run ended [s]: the liftoff, or the failure, or the end time
     liftoff_state: State  # the state at liftoff (or at the end of the water run)
     num_steps: jax.Array
 
@@ -295,6 +301,15 @@ def simulate_with_history(aircraft, *, key=None, table=None, accuracy: Accuracy 
         Status.LIFTED_OFF,
     )
     lof, scr = unpack(y_lof).body, unpack(y_scr).body
+    nan = jnp.asarray(jnp.nan, dtype=y0.dtype)
+    reached_liftoff = (status == Status.LIFTED_OFF) | (status == Status.NO_SCREEN)
+    reached_screen = status == Status.LIFTED_OFF
+
+    def at_liftoff(x):
+        return jnp.where(reached_liftoff, x, nan)
+
+    def at_screen(x):
+        return jnp.where(reached_screen, x, nan)
     history = None
     if n_hist:
         h_t = jnp.concatenate([h1_t, jnp.where(lifted, h2_t, jnp.inf)])
@@ -309,10 +324,11 @@ def simulate_with_history(aircraft, *, key=None, table=None, accuracy: Accuracy 
     else:
         max_speed = jnp.hypot(lof.forward_speed, lof.climb_rate)
     result = TakeoffResult(
-        status=status, liftoff_time=t_lof, liftoff_distance=lof.distance,
-        liftoff_speed=jnp.hypot(lof.forward_speed, lof.climb_rate), liftoff_pitch=lof.pitch,
-        screen_time=t2s[-1], screen_distance=scr.distance, screen_speed=jnp.hypot(scr.forward_speed, scr.climb_rate),
-        max_speed=max_speed, liftoff_state=unpack(y_lof),
+        status=status, liftoff_time=at_liftoff(t_lof), liftoff_distance=at_liftoff(lof.distance),
+        liftoff_speed=at_liftoff(jnp.hypot(lof.forward_speed, lof.climb_rate)), liftoff_pitch=at_liftoff(lof.pitch),
+        screen_time=at_screen(t2s[-1]), screen_distance=at_screen(scr.distance),
+        screen_speed=at_screen(jnp.hypot(scr.forward_speed, scr.climb_rate)),
+        max_speed=max_speed, water_end_time=t_lof, liftoff_state=unpack(y_lof),
         num_steps=s1.stats["num_steps"] + s2.stats["num_steps"],
     )
     return result, history

@@ -74,7 +74,7 @@ def takeoff(aircraft, *, key=None, accuracy: Accuracy = Accuracy(),
                          "Output.history_dt must be > 0 and Output.forces True; use simulate() or "
                          "amphijax.solve.simulate_with_history otherwise")
     result, history = _solve_with_history_jit(aircraft, key, accuracy, differentiation, output)
-    hist = finite_histories(history.time, history.records, result.liftoff_time)
+    hist = finite_histories(history.time, history.records, result.water_end_time)
     status = Status(int(result.status))
     ind = compute_indicators(result, hist)
     missing = set()

@@ -70,7 +70,7 @@ HISTORY_DT = 0.1  # [s] spacing of the (differentiable) pitch history the peak i
 def fitted_quantities(ac, table):
     """The fitted indicators as smooth functions of the aircraft (soft arg-max for the peak)."""
     r, history = simulate_with_history(ac, table=table, history_dt=HISTORY_DT, history_forces=False)
-    water = jnp.isfinite(history.time) & (history.time < r.liftoff_time)
+    water = jnp.isfinite(history.time) & (history.time < r.water_end_time)
     th = jnp.where(water, history.records["pitch"], -1.0)
     w = jax.nn.softmax(jnp.where(water, th / jnp.radians(0.05), -jnp.inf))
     t = jnp.where(water, history.time, 0.0)

@@ -73,7 +73,7 @@ def constraints(ac, r, history):
     """Constraint violations (≤ 0 is satisfied), in radians or normalised units, of the takeoff
     ``r`` with its ``history`` (:func:`takeoff_with_history`)."""
     m = ac.mass
-    water = jnp.isfinite(history.time) & (history.time < r.liftoff_time)
+    water = jnp.isfinite(history.time) & (history.time < r.water_end_time)
     body = ("altitude", "pitch", "forward_speed", "climb_rate", "pitch_rate")
     ys = {k: jnp.where(water, history.records[k], history.records[k][0]) for k in body}
 
@@ -95,9 +95,9 @@ def constraints(ac, r, history):
     peak = jnp.max(jnp.where(water, history.records["pitch"], -1.0)) - MAX_PITCH
     fl = flotation(ac.hull, m.mass, m.cg_x, m.cg_z)
     stiffness = jax.grad(lambda th: hydrostatics(ac.hull, m.cg_x, m.cg_z, fl.altitude, th).buoyancy_moment)(fl.pitch)
-    f = forces(r.liftoff_time, r.liftoff_state,
+    f = forces(r.water_end_time, r.liftoff_state,
                TakeoffArgs(aircraft=ac, points=hull_points(ac.hull), table=None,
-                           noise=sample_cue_noise(None, ac.pilot, 1.0), liftoff_time=r.liftoff_time))
+                           noise=sample_cue_noise(None, ac.pilot, 1.0), liftoff_time=r.water_end_time))
     flying = 0.95 - f.lift / (m.mass * G)
     return {"porpoising_lower": jnp.max(low), "porpoising_upper": jnp.max(high), "pitch_peak": peak,
             "flying_liftoff": flying,

@@ -100,7 +100,7 @@ def zoom(ac, name, lo, hi, points):
             m = a.mass
             height = jax.vmap(lambda h, th: raw_step_height(a.hull, m.cg_x, m.cg_z, h, th))(
                 history.records["altitude"], history.records["pitch"])
-            before = (history.time < r.liftoff_time) & (history.time > r.liftoff_time - 4.0)
+            before = (history.time < r.water_end_time) & (history.time > r.water_end_time - 4.0)
             skim = jnp.max(jnp.where(before, height, -jnp.inf))
             return r.liftoff_distance, skim
 

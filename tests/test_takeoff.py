@@ -262,11 +262,17 @@ def test_step_size_convergence(aircraft):
 
 @pytest.mark.slow
 def test_half_thrust_reports_no_liftoff(aircraft):
-    """A design with half the installed thrust cannot get over the hump: 'no liftoff'."""
+    """A design with half the installed thrust cannot get over the hump: 'no liftoff'. The
+    liftoff and screen quantities do not exist: NaN, never a number that looks like a result
+    (they were the state where the water run ended); the water run's end and top speed do."""
     weak = eqx.tree_at(lambda a: a.propulsion.thrust_scale, aircraft, aircraft.propulsion.thrust_scale * 0.5)
     r = simulate(weak)
     assert int(r.status) == Status.NO_LIFTOFF
     assert float(r.max_speed) < 45.0
+    for name in ("liftoff_time", "liftoff_distance", "liftoff_speed", "liftoff_pitch", "screen_time",
+                 "screen_distance", "screen_speed"):
+        assert np.isnan(float(getattr(r, name))), name
+    assert float(r.water_end_time) == pytest.approx(weak.run.end_time)
 
 
 @pytest.mark.slow
