@@ -42,8 +42,8 @@ class TakeoffResult(eqx.Module):
 
     ``status`` is the integer value of a :class:`amphijax.status.Status`. The liftoff and screen
     quantities exist only for the statuses that reach them, and are NaN otherwise: ``liftoff_*``
-    unless the run lifted off (status 'lifted off' or 'no screen height'), ``screen_*`` unless it
-    reached the screen ('lifted off'); so a failed run never returns a number that looks like a
+    unless the run lifted off (``Status.LIFTED_OFF`` or ``Status.NO_SCREEN``), ``screen_*``
+    unless it reached the screen (``Status.LIFTED_OFF``); so a failed run never returns a number that looks like a
     result. Their derivatives there are zero (a ``jnp.where``): check the status before using a
     gradient. ``max_speed`` and ``liftoff_state`` (the state at liftoff, or where the water run
     ended) always exist.
