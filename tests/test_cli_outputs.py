@@ -183,3 +183,42 @@ def test_takeoff_compares_only_with_the_aircrafts_own_flight_test(tmp_path, caps
     assert "no flight test named" in out and "flight test" not in out.split("\n", 2)[2]
     assert "paper sim" not in out
     assert (tmp_path / "takeoff.png").stat().st_size > 10_000 and (tmp_path / "history.csv").exists()
+
+
+# (status, change to the reference file): a design for each status a file can reach
+STATUS_DESIGNS = [
+    (Status.LIFTED_OFF, {}),
+    (Status.NO_LIFTOFF, {("propulsion", "thrust_scale"): 0.5}),
+    (Status.PORPOISING, {("pilot", "pitch_gain"): 30.0}),  # the issue's observed case
+    (Status.DIVERGED, {("mass", "mass_kg"): 3e5}),  # sinks: the hull more than 4 m under water
+    (Status.NO_SCREEN, {("pilot", "climb_pitch_deg"): -5.0}),  # flies back onto the water
+    (Status.STEP_LIMIT, {("hull", "deadrise_deg"): 0.0}),  # a flat bottom: no step is accepted at t = 0
+]
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("status, change", STATUS_DESIGNS, ids=[s.name for s, _ in STATUS_DESIGNS])
+def test_every_status_has_honest_json_and_files(tmp_path, capsys, reference_aircraft, status, change):
+    """`takeoff --json --out` for a design of each status: that status, strict JSON, the
+    quantities it reaches and null for the others, a line on what to change, and the figure and
+    CSV written for failed runs too. (Status.NON_FINITE is not reachable from a valid file: the
+    solver refuses a non-finite step, which ends as Status.STEP_LIMIT, as the flat bottom does.)"""
+    doc = aircraft_document(reference_aircraft)
+    for (section, key), value in change.items():
+        doc[section][key] = [value] * len(doc[section][key]) if isinstance(doc[section][key], list) else value
+    path = tmp_path / "design.toml"
+    path.write_text(tomli_w.dumps(doc), encoding="utf-8")
+    code = main(["takeoff", str(path), "--json", "--out", str(tmp_path / "out")])
+    out = strict(capsys.readouterr().out.strip().splitlines()[-1])
+    assert out["status"] == status.label and code == (0 if status is Status.LIFTED_OFF else 1)
+    assert (out["liftoff_distance_m"] is None) == (not status.lifted_off)
+    assert (out["screen_time_s"] is None) == (status is not Status.LIFTED_OFF)
+    assert out["status_detail"] == ("" if status is Status.LIFTED_OFF else out["status_detail"])
+    if status is not Status.LIFTED_OFF:
+        assert out["status_detail"].endswith(status.advice)
+    assert (tmp_path / "out" / "takeoff.png").stat().st_size > 10_000
+    text = (tmp_path / "out" / "history.csv").read_text().splitlines()
+    assert text[0].startswith("time,")  # the header always; the rows the run reached
+    rows = [[float(x) for x in line.split(",")] for line in text[1:]]
+    assert all(len(r) == text[0].count(",") + 1 and np.all(np.isfinite(r)) for r in rows)
+    assert len(rows) >= (0 if status is Status.STEP_LIMIT else 10)  # the flat bottom fails before its first row
