@@ -30,7 +30,7 @@ def _path(name) -> str:
 
 def test_corpus_is_complete():
     files = {p.name for p in CORPUS.glob("*.toml")} - {MANIFEST.name}
-    assert len(files) >= 30
+    assert len(files) >= 80
     assert files == set(EXPECTED), (f"unlisted: {sorted(files - set(EXPECTED))}; "
                                     f"listed but absent: {sorted(set(EXPECTED) - files)}")
     for name, subs in EXPECTED.items():

@@ -96,6 +96,9 @@ TEN_STATIONS = [0, 2, 4, 6, 8, 10, 12, 14, 16, 20]
 HULL_ARRAYS = ("station_x_m", "keel_z_m", "chine_half_beam_m", "deadrise_deg")
 
 # name -> (edit of the reference text, substrings the error message must contain)
+#: the reference's own [calibration] section (its last), dropped where a case writes its own
+DROP_CALIBRATION = sub(r"^\[calibration\]\n[\s\S]*\Z", "")
+
 CASES = {
     # a missing required field in each section, and a whole missing section
     "missing_aircraft_name": (drop_line('name = "ag600-class"'), ["[aircraft] name", "missing", "add `name = ...`"]),
@@ -188,18 +191,42 @@ CASES = {
     "end_time_before_full_power": (set_key("end_time_s", "20.0"), ["[run] end_time_s", "ends before full power",
                                                                    "throttle ramp"]),
     # the file itself
-    "toml_syntax_error": (sub(r"^mass_kg = ", "mass_kg "), ["(file)", "not valid TOML", "line", "fix the TOML syntax"]),
-    "toml_duplicate_key": (sub(r"^(cg_x_m = 0\.9)$", r"\1\ncg_x_m = 1.0"), ["(file)", "not valid TOML",
-                                                                          "fix the TOML syntax"]),
+    "toml_syntax_error": (sub(r"^mass_kg = ", "mass_kg "), ["line ", "mass_kg 50000.0", "not valid TOML",
+                                                            "fix the TOML syntax on that line"]),
+    "toml_duplicate_key": (sub(r"^(cg_x_m = 0\.9)$", r"\1\ncg_x_m = 1.0"), ["line ", "cg_x_m = 1.0", "duplicate key",
+                                                                          "delete one"]),
+    # the file as a whole
+    "byte_order_mark_and_bad_key": (lambda t: "\ufeff" + sub(r"^mass_kg =", "mass_kilograms =")(t),
+                                    ["[mass] mass_kilograms", "unknown key", "mass_kg"]),
+    "key_above_first_section": (lambda t: "cg_x_m = 0.9\n" + t, ["cg_x_m", "above the first [section]",
+                                                                 "move it under [mass]"]),
+    "empty": (lambda t: "\n# nothing here\n\n", ["(file)", "no keys or [sections]", "built-in"]),
+    "nested_too_deep": (lambda t: "x = " + "[" * 1200 + "]" * 1200 + "\n" + t, ["(file)", "nested too deeply"]),
+    "nested_inline_table_too_deep": (lambda t: "x = " + "{a = " * 1200 + "1" + "}" * 1200 + "\n" + t,
+                                     ["(file)", "nested too deeply"]),
+    # more values out of their ranges or of the wrong kind
+    "flight_test_unknown": (set_key("flight_test", '"wang2021"'), ["[aircraft] flight_test", "wang2021"]),
+    "description_number": (set_key("description", "42"), ["[aircraft] description", "42"]),
+    "elevator_limit_zero": (set_key("elevator_limit_deg", "0.0"), ["[pilot] elevator_limit_deg", "out of range"]),
+    "throttle_reduced_above_one": (set_key("throttle_reduced", "1.5"), ["[pilot] throttle_reduced", "out of range"]),
+    "engine_model_unknown": (set_key("engine_model", '"jet"'), ["[propulsion] engine_model", "'jet'"]),
+    "roughness_negative": (set_key("hull_roughness_um", "-150.0"), ["[hydrodynamics] hull_roughness_um",
+                                                                    "out of range"]),
+    "wing_area_zero": (set_key("wing_area_m2", "0.0"), ["[aerodynamics] wing_area_m2", "out of range"]),
+    "cue_noise_rate_negative": (set_key("cue_noise_rate_hz", "-20.0"), ["[pilot] cue_noise_rate_hz", "out of range"]),
+    "climb_pitch_in_radians_too_high": (set_key("climb_pitch_deg", "45.0"), ["[pilot] climb_pitch_deg",
+                                                                              "out of range"]),
+    "initial_pitch_too_high": (set_key("initial_pitch_deg", "25.0"), ["[run] initial_pitch_deg", "out of range"]),
+    "engine_count_zero": (set_key("engine_count", "0"), ["[propulsion] engine_count", "out of range"]),
     "toml_array_of_tables": (sub(r"^\[run\]", "[[run]]"), ["[run]", "expected a table"]),
     # calibration section
-    "calibration_string_for_list": (append('\n[calibration]\ncalibrated = "hydrodynamics.form_factor"\n'),
+    "calibration_string_for_list": (chain(DROP_CALIBRATION, append('\n[calibration]\ncalibrated = "hydrodynamics.form_factor"\n')),
                                     ["[calibration] calibrated", "expected a list of names"]),
-    "calibration_number_method": (append('\n[calibration]\ncalibrated = ["propulsion.thrust_scale"]\nmethod = 3\n'),
+    "calibration_number_method": (chain(DROP_CALIBRATION, append('\n[calibration]\ncalibrated = ["propulsion.thrust_scale"]\nmethod = 3\n')),
                                   ["[calibration] method", "expected a string"]),
-    "calibration_unknown_key": (append('\n[calibration]\nfitted = ["liftoff_time_s"]\n'),
+    "calibration_unknown_key": (chain(DROP_CALIBRATION, append('\n[calibration]\nfitted = ["liftoff_time_s"]\n')),
                                 ["[calibration] fitted", "unknown key", "fitted_indicators"]),
-    "calibration_not_a_table": (sub(r"^\[aircraft\]", "calibration = 1\n\n[aircraft]"),
+    "calibration_not_a_table": (chain(DROP_CALIBRATION, sub(r"^\[aircraft\]", "calibration = 1\n\n[aircraft]")),
                                 ["[calibration]", "expected a table"]),
 }
 
