@@ -83,6 +83,15 @@ def with_dvarv(aircraft, dvarv):
     return eqx.tree_at(lambda a: a.pilot.dvarv, aircraft, value)
 
 
+def study_status(ok) -> str:
+    """The study's status from its samples' (``ok``: reached the screen): every sample, some of
+    them (the statistics are over those) or none (no statistics: null)."""
+    n, k = int(np.size(ok)), int(np.sum(ok))
+    if k == n:
+        return "every sample lifted off"
+    return f"{k} of {n} samples lifted off" if k else "no sample lifted off"
+
+
 def statistics(result, indicators=INDICATORS) -> dict:
     """Mean, std, P5, P50, P95 of each indicator over the samples that lifted off and reached the
     screen (status 0); NaN where there are none."""
@@ -180,6 +189,7 @@ def run_montecarlo(aircraft, samples: int, dvarv: float, *, seed: int = 0, desig
         "aircraft": ac.name, "samples": samples, "seed": seed, "dvarv": float(dvarv),
         "solver": {"rtol": opts.rtol, "atol": opts.atol, "lanes": res.info["lanes"], "dtype": res.info["dtype"]},
         "devices": res.info["devices"], "processes": res.info["processes"], "seconds": res.info["seconds"],
+        "status": study_status(res.ok),
         "status_fractions": res.fractions(),
         "indicators": statistics(res),
     }

@@ -222,3 +222,11 @@ def test_every_status_has_honest_json_and_files(tmp_path, capsys, reference_airc
     rows = [[float(x) for x in line.split(",")] for line in text[1:]]
     assert all(len(r) == text[0].count(",") + 1 and np.all(np.isfinite(r)) for r in rows)
     assert len(rows) >= (0 if status is Status.STEP_LIMIT else 10)  # the flat bottom fails before its first row
+
+
+def test_montecarlo_study_status():
+    from amphijax.montecarlo import study_status
+
+    assert study_status(np.array([True, True])) == "every sample lifted off"
+    assert study_status(np.array([True, False, False])) == "1 of 3 samples lifted off"
+    assert study_status(np.array([False, False])) == "no sample lifted off"
