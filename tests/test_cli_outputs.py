@@ -192,17 +192,21 @@ STATUS_DESIGNS = [
     (Status.PORPOISING, {("pilot", "pitch_gain"): 30.0}),  # the issue's observed case
     (Status.DIVERGED, {("mass", "mass_kg"): 3e5}),  # sinks: the hull more than 4 m under water
     (Status.NO_SCREEN, {("pilot", "climb_pitch_deg"): -5.0}),  # flies back onto the water
-    (Status.STEP_LIMIT, {("hull", "deadrise_deg"): 0.0}),  # a flat bottom: no step is accepted at t = 0
+    # a flat bottom (deadrise 0, inside the file's range): its forces were NaN at t = 0 (0/0 in the
+    # Michell table's sections) and the run ended as 'step limit reached' before its first row
+    (Status.LIFTED_OFF, {("hull", "deadrise_deg"): 0.0}),
 ]
+STATUS_IDS = ["reference", "half-thrust", "high-gain", "sinking", "climb-nose-down", "flat-bottom"]
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("status, change", STATUS_DESIGNS, ids=[s.name for s, _ in STATUS_DESIGNS])
+@pytest.mark.parametrize("status, change", STATUS_DESIGNS, ids=STATUS_IDS)
 def test_every_status_has_honest_json_and_files(tmp_path, capsys, reference_aircraft, status, change):
     """`takeoff --json --out` for a design of each status: that status, strict JSON, the
     quantities it reaches and null for the others, a line on what to change, and the figure and
-    CSV written for failed runs too. (Status.NON_FINITE is not reachable from a valid file: the
-    solver refuses a non-finite step, which ends as Status.STEP_LIMIT, as the flat bottom does.)"""
+    CSV written for failed runs too. Status.STEP_LIMIT and Status.NON_FINITE are not reached by
+    these files (the library reaches the first with a low Accuracy.max_steps; the robustness
+    draws reach both)."""
     doc = aircraft_document(reference_aircraft)
     for (section, key), value in change.items():
         doc[section][key] = [value] * len(doc[section][key]) if isinstance(doc[section][key], list) else value
@@ -221,7 +225,7 @@ def test_every_status_has_honest_json_and_files(tmp_path, capsys, reference_airc
     assert text[0].startswith("time,")  # the header always; the rows the run reached
     rows = [[float(x) for x in line.split(",")] for line in text[1:]]
     assert all(len(r) == text[0].count(",") + 1 and np.all(np.isfinite(r)) for r in rows)
-    assert len(rows) >= (0 if status is Status.STEP_LIMIT else 10)  # the flat bottom fails before its first row
+    assert len(rows) >= 10
 
 
 def test_montecarlo_study_status():

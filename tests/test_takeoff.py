@@ -295,12 +295,13 @@ def test_draft_smoothing_bias_on_liftoff_distance(aircraft):
 
 
 def test_a_run_that_fails_at_the_start_reports_no_indicators(aircraft):
-    """Deadrise 0° (a flat bottom the planing laws do not cover) fails at t = 0: the run says so
-    in its status and every indicator is absent (None), with no exception (it used to raise in
-    the indicators: 'argmax of an empty sequence')."""
+    """A design whose loads are NaN at t = 0 (a NaN wing area, set through the tree: a file would
+    be refused) fails before its first saved row: status 'non-finite state' and every indicator
+    absent (None), with no exception (it used to raise in the indicators: 'argmax of an empty
+    sequence'; the case was the flat bottom, which now lifts off: tests/test_cli_outputs.py)."""
     import amphijax
 
-    flat = eqx.tree_at(lambda a: a.hull.deadrise, aircraft, aircraft.hull.deadrise * 0.0)
-    run = amphijax.takeoff(flat)
-    assert not run.status.lifted_off
+    bad = eqx.tree_at(lambda a: a.aero.wing_area, aircraft, jnp.asarray(jnp.nan))
+    run = amphijax.takeoff(bad)
+    assert run.status is Status.NON_FINITE and len(run.history["time"]) == 0
     assert all(v is None for v in run.indicators.values()), run.indicators

@@ -102,11 +102,17 @@ def waterline_length(x, depth):
     return jnp.sum(share * jnp.diff(x))
 
 
+FLAT_BOTTOM_TAN = 0.0087269  # tan 0.5°: the smallest deadrise slope of the Michell table's sections
+
+
 def wave_table(hull: Hull, x_cg, z_cg, altitude, pitch, *, rho=RHO_WATER, g=G, nx=61, nz=16, n_angle=192) -> WaveTable:
     """Build the Michell table once per hull at its rest attitude (differentiable in the offsets).
 
     The immersed hull is gridded on nx uniform stations × nz waterlines; the half-breadth of a
-    V-section with vertical topsides is min((z − z_keel)/tan β, b/2), smoothed at 2 mm.
+    V-section with vertical topsides is min((z − z_keel)/tan β, b/2), smoothed at 2 mm. A flat
+    bottom is the limit β → 0 (the section is the full beam at any depth): tan β is floored at
+    tan 0.5° (:data:`FLAT_BOTTOM_TAN`), so that β = 0 gives that limit instead of 0/0; any
+    deadrise above 0.5° is untouched.
     """
     x = jnp.linspace(hull.station_x[0], hull.station_x[-1], nx)
     keel_line = hermite_interp(x, hull.station_x, hull.keel_z)
@@ -116,7 +122,7 @@ def wave_table(hull: Hull, x_cg, z_cg, altitude, pitch, *, rho=RHO_WATER, g=G, n
     dmax = jnp.max(depth)
     z = jnp.linspace(-dmax, 0.0, nz)
     hb = hermite_interp(x, hull.station_x, hull.chine_half_beam)
-    tb = jnp.tan(hermite_interp(x, hull.station_x, hull.deadrise))
+    tb = jnp.maximum(jnp.tan(hermite_interp(x, hull.station_x, hull.deadrise)), FLAT_BOTTOM_TAN)
     above_keel = z[None, :] + depth[:, None]
     y = soft_min(soft_relu(above_keel, 2e-3) / tb[:, None], hb[:, None], 2e-3)
     y = soft_relu(y, 1e-4)
