@@ -33,8 +33,9 @@ def _last_json(text):
 
 
 def test_two_processes_over_loopback(tmp_path):
-    # the single-process run first: its compiled block lands in the persistent compilation cache,
-    # where the two processes find it (the same single-device program)
+    # the single-process reference. (The two processes compile their own program: its cache key
+    # differs from this one's in the computation, the compile options and the device topology,
+    # measured from jax's cache-key components, so the cache does not share it.)
     single = run_montecarlo(amphijax.load_aircraft("ag600-class"), 8, 0.05, seed=5, lanes=4, gradient_samples=0,
                             devices=jax.devices()[:1])
     port = _free_port()

@@ -60,6 +60,7 @@ def documents(draw):
 
 
 @pytest.mark.slow
+@pytest.mark.filterwarnings("ignore::amphijax.validation.UnitsWarning")  # draws near 0 look like radians
 @settings(deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
 @given(documents(), st.integers(0, 2**31 - 1))
 def test_error_or_honest_status(doc, seed):
