@@ -29,7 +29,7 @@ from .options import Accuracy, Differentiation
 from .pilot import elevator_command, pitch_reference, sample_cue_noise, steady_pilot_state
 from .propulsion import EngineState
 from .state import State, pack, unpack, vector_field
-from .status import Status
+from .status import Status, reached_liftoff
 
 PITCH_LIMIT = np.radians(20.0)  # |θ| beyond this on the water is a nose-in or a stall [rad]
 PORPOISING_AMPLITUDE = np.radians(1.0)  # |θ − 2 lag₁θ + lag₂θ| on the water beyond this [rad]
@@ -302,11 +302,11 @@ def simulate_with_history(aircraft, *, key=None, table=None, accuracy: Accuracy 
     )
     lof, scr = unpack(y_lof).body, unpack(y_scr).body
     nan = jnp.asarray(jnp.nan, dtype=y0.dtype)
-    reached_liftoff = (status == Status.LIFTED_OFF) | (status == Status.NO_SCREEN)
+    lifted_status = reached_liftoff(status)
     reached_screen = status == Status.LIFTED_OFF
 
     def at_liftoff(x):
-        return jnp.where(reached_liftoff, x, nan)
+        return jnp.where(lifted_status, x, nan)
 
     def at_screen(x):
         return jnp.where(reached_screen, x, nan)

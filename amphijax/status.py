@@ -40,7 +40,7 @@ class Status(enum.IntEnum):
     @property
     def lifted_off(self) -> bool:
         """Whether the water run ended in a liftoff (the liftoff quantities exist)."""
-        return self in (Status.LIFTED_OFF, Status.NO_SCREEN)
+        return bool(reached_liftoff(self))
 
     def describe(self, *, speed_mps=None, resistance_n=None, thrust_n=None, end_time_s=None) -> str:
         """One line on why the takeoff did not end well and what to change ('' when it lifted off).
@@ -56,6 +56,12 @@ class Status(enum.IntEnum):
         else:
             what = self.message
         return f"{what}: {self.advice}"
+
+
+def reached_liftoff(code):
+    """Whether a status (a member, or the integer values in traced code) reached liftoff: the
+    liftoff quantities exist. The one definition, for :attr:`Status.lifted_off` and the solve."""
+    return (code == Status.LIFTED_OFF) | (code == Status.NO_SCREEN)
 
 
 #: Labels by integer value, for tables of many takeoffs.

@@ -41,11 +41,6 @@ def checked(name, convert, ok, requirement, *, what="a number", note=""):
     return parse
 
 
-def finite_positive(name):
-    """An argparse type: a finite number > 0."""
-    return checked(name, float, lambda x: math.isfinite(x) and x > 0, "be a finite number > 0")
-
-
 def finite(name):
     """An argparse type: a finite number."""
     return checked(name, float, math.isfinite, "be finite")
