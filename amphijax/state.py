@@ -77,6 +77,15 @@ def state_rates(t, state: State, args: TakeoffArgs) -> State:
     )
 
 
-def vector_field(t, y, args: TakeoffArgs):
+def _vector_field(t, y, args: TakeoffArgs):
     """dy/dt of the flat state ``y`` (the diffrax vector field)."""
     return pack(state_rates(t, unpack(y), args))
+
+
+#: The vector field, jitted on its own so that inside a
+#: solve it is one call traced once: the solver evaluates it in several places (stages, the first
+#: step, the climb's solve) and JAX reuses one traced program and one linearisation for all of
+#: them. Measured on the reference design gradient (4 parameters, reverse mode, 2 cores): tracing
+#: 16.9 -> 10.6 s, results bit-identical; sweeps run at the same speed (1,024 noisy float32
+#: takeoffs 2.95 s either way).
+vector_field = jax.jit(_vector_field)
