@@ -1,5 +1,5 @@
 """What a takeoff records at each saved time: the state, the loads, the load factors and the
-pilot's commands (evaluated inside the solve, ``diffrax.SubSaveAt(fn=record)``).
+pilot's commands (evaluated after the solve over the saved states, ``amphijax.solve``).
 
 The columns are the state's variables (:data:`amphijax.state.NAMES`) and then
 :data:`FORCE_COLUMNS`; every quantity is SI with angles in radians (files and figures convert).
@@ -66,3 +66,43 @@ def finite_histories(time, records, water_end_time) -> dict[str, np.ndarray]:
     out.update({k: np.asarray(records[k])[ok] for k in order})
     out["on_water"] = out["time"] < float(water_end_time)
     return out
+
+
+_DEG = _DEG_S = float(np.degrees(1.0))  # [deg/rad]
+#: Each history column's unit in ``history.csv`` and the factor from the record's SI value
+#: (angles in degrees, as the aircraft file writes them).
+CSV_UNITS = {
+    "time": ("s", 1.0), "distance": ("m", 1.0), "altitude": ("m", 1.0), "forward_speed": ("m/s", 1.0),
+    "climb_rate": ("m/s", 1.0), "pitch": ("deg", _DEG), "pitch_rate": ("deg/s", _DEG_S),
+    "elevator": ("deg", _DEG), "throttle": ("-", 1.0), "nm_elevator": ("deg", _DEG),
+    "nm_elevator_rate": ("deg/s", _DEG_S), "nm_throttle": ("-", 1.0), "nm_throttle_rate": ("1/s", 1.0),
+    "pitch_cue": ("deg", _DEG), "rate_cue": ("deg/s", _DEG_S), "pitch_error_integral": ("deg s", _DEG),
+    "pitch_lag1": ("deg", _DEG), "pitch_lag2": ("deg", _DEG),
+    "nx": ("-", 1.0), "ny": ("-", 1.0), "nx_flight_path": ("-", 1.0), "ny_flight_path": ("-", 1.0),
+    "nx_excess_thrust": ("-", 1.0), "thrust": ("N", 1.0), "aero_lift": ("N", 1.0), "aero_drag": ("N", 1.0),
+    "buoyancy": ("N", 1.0), "planing_lift": ("N", 1.0), "friction": ("N", 1.0), "afterbody_friction": ("N", 1.0),
+    "pressure_drag": ("N", 1.0), "spray": ("N", 1.0), "wave": ("N", 1.0), "mean_ratio": ("-", 1.0),
+    "water_moment": ("N m", 1.0), "buoyancy_moment": ("N m", 1.0), "planing_moment": ("N m", 1.0),
+    "water_drag_moment": ("N m", 1.0), "afterbody_moment": ("N m", 1.0), "water_damping_moment": ("N m", 1.0),
+    "afterbody_buoyancy": ("N", 1.0), "afterbody_lift": ("N", 1.0), "ventilation": ("-", 1.0),
+    "aero_moment": ("N m", 1.0), "thrust_moment": ("N m", 1.0), "pitch_reference": ("deg", _DEG),
+    "speed": ("m/s", 1.0), "elevator_command": ("deg", _DEG), "throttle_command": ("-", 1.0),
+    "on_water": ("0/1", 1.0),
+}
+
+
+def write_csv(path, hist: dict, status_label: str) -> None:
+    """``history.csv``: one column per history, named ``name [unit]`` (:data:`CSV_UNITS`; moments
+    nose-up positive about the CG), and a last column ``status`` with the run's status on every
+    row (a failed run writes the rows it reached, each saying so)."""
+    cols = [k for k in hist if np.ndim(hist[k]) == 1]
+    missing = [k for k in cols if k not in CSV_UNITS]
+    if missing:
+        raise KeyError(f"history columns without a unit: {missing}")
+    header = ",".join(f"{k} [{CSV_UNITS[k][0]}]" for k in cols) + ",status"
+    table = np.column_stack([np.asarray(hist[k], dtype=float) * CSV_UNITS[k][1] for k in cols])
+    label = status_label.replace(",", ";")
+    with open(path, "w", encoding="utf-8") as f:
+        f.write(header + "\n")
+        for row in table:
+            f.write(",".join(f"{x:.8g}" for x in row) + f",{label}\n")

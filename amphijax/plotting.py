@@ -3,11 +3,13 @@
 import numpy as np
 
 
-def takeoff_figure(hist, ind, reference, path, title="amphijax water takeoff"):
+def takeoff_figure(hist, ind, reference, path, title="amphijax water takeoff", screen_height=None):
     """Velocity, altitude, distance, pitch, pitch rate, n_x, n_y, elevator and throttle vs time,
     with the flight-test values the paper states marked (Wang et al. 2020, Fig. 7; ``reference``
     None: no marks, for an aircraft without a flight test). The load-factor panels also draw the
-    flight-path readings (dashed), which bracket the test's n_x peak with the body-axis ones."""
+    flight-path readings (dashed), which bracket the test's n_x peak with the body-axis ones.
+    The altitude panel marks the screen-height crossing, where the hull's lowest point reaches
+    ``screen_height`` [m] (the CG is higher by the hull's depth below it), when the run got there."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -33,6 +35,13 @@ def takeoff_figure(hist, ind, reference, path, title="amphijax water takeoff"):
     for ax in axes[-1]:
         ax.set_xlabel("time [s]")
     axes.flat[0].legend(loc="lower right")
+    if ind.get("screen_time_s") is not None:
+        ts = ind["screen_time_s"]
+        alt = axes.flat[1]
+        alt.plot([ts], [np.interp(ts, t, hist["altitude"])], "v", color="k",
+                 label=f"screen height ({screen_height:g} m, lowest point)" if screen_height else "screen height")
+        alt.axvline(ts, color="k", ls=":", lw=0.8)
+        alt.legend(loc="upper left", fontsize="small")
     if ind.get("liftoff_time_s") is not None:
         fig.suptitle(f"{title}: liftoff (dashed) at {ind['liftoff_time_s']:.1f} s, {ind['liftoff_distance_m']:.0f} m")
     else:

@@ -3,6 +3,7 @@ ranges on the planing options, and output paths checked before any work (exit 2,
 
 import json
 import math
+import re
 
 import numpy as np
 import pytest
@@ -222,9 +223,12 @@ def test_every_status_has_honest_json_and_files(tmp_path, capsys, reference_airc
         assert out["status_detail"].endswith(status.advice)
     assert (tmp_path / "out" / "takeoff.png").stat().st_size > 10_000
     text = (tmp_path / "out" / "history.csv").read_text().splitlines()
-    assert text[0].startswith("time,")  # the header always; the rows the run reached
-    rows = [[float(x) for x in line.split(",")] for line in text[1:]]
-    assert all(len(r) == text[0].count(",") + 1 and np.all(np.isfinite(r)) for r in rows)
+    header = text[0].split(",")  # the header always, a unit in every name; the rows the run reached
+    assert header[0] == "time [s]" and "pitch [deg]" in header and header[-1] == "status"
+    assert all(re.fullmatch(r"\w+ \[[^]]+\]", h) for h in header[:-1])
+    rows = [line.split(",") for line in text[1:]]
+    assert all(len(r) == len(header) and r[-1] == status.label for r in rows)
+    assert all(np.all(np.isfinite([float(x) for x in r[:-1]])) for r in rows)
     assert len(rows) >= 10
 
 

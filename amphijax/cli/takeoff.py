@@ -26,7 +26,6 @@ def status_detail(aircraft, run) -> str:
 def cmd_takeoff(args):
     """Run the command (see :func:`add_parser`); returns the exit code."""
     setup_jax()
-    import numpy as np
 
     from ..aircraft import load_aircraft
     from ..indicators import INDICATORS, flight_test
@@ -40,16 +39,16 @@ def cmd_takeoff(args):
     hist = run.history
     ref = flight_test(ac.flight_test) if ac.flight_test else None  # compare only with this aircraft's own test
     if args.out:
+        from ..history import write_csv
         from ..plotting import takeoff_figure
 
         out = Path(args.out)
         out.mkdir(parents=True, exist_ok=True)
         with written(out / "takeoff.png") as tmp:
-            takeoff_figure(hist, ind, ref, tmp, title=f"{ac.name} water takeoff")
-        cols = [k for k in hist if np.ndim(hist[k]) == 1]
+            takeoff_figure(hist, ind, ref, tmp, title=f"{ac.name} water takeoff",
+                           screen_height=float(ac.run.screen_height))
         with written(out / "history.csv") as tmp:
-            np.savetxt(tmp, np.column_stack([hist[k].astype(float) for k in cols]),
-                       delimiter=",", header=",".join(cols), comments="", fmt="%.8g")
+            write_csv(tmp, hist, status.label)
     code = 0 if status == 0 else 1
     if args.json:
         print_json({**{k: ind[k] for k, _, _ in INDICATORS}, "status": status.label, "status_detail": detail})
