@@ -68,15 +68,15 @@ def finite_histories(time, records, water_end_time) -> dict[str, np.ndarray]:
     return out
 
 
-_DEG = _DEG_S = float(np.degrees(1.0))  # [deg/rad]
+_DEG = float(np.degrees(1.0))  # [deg/rad], also deg/s per rad/s
 #: Each history column's unit in ``history.csv`` and the factor from the record's SI value
 #: (angles in degrees, as the aircraft file writes them).
 CSV_UNITS = {
     "time": ("s", 1.0), "distance": ("m", 1.0), "altitude": ("m", 1.0), "forward_speed": ("m/s", 1.0),
-    "climb_rate": ("m/s", 1.0), "pitch": ("deg", _DEG), "pitch_rate": ("deg/s", _DEG_S),
+    "climb_rate": ("m/s", 1.0), "pitch": ("deg", _DEG), "pitch_rate": ("deg/s", _DEG),
     "elevator": ("deg", _DEG), "throttle": ("-", 1.0), "nm_elevator": ("deg", _DEG),
-    "nm_elevator_rate": ("deg/s", _DEG_S), "nm_throttle": ("-", 1.0), "nm_throttle_rate": ("1/s", 1.0),
-    "pitch_cue": ("deg", _DEG), "rate_cue": ("deg/s", _DEG_S), "pitch_error_integral": ("deg s", _DEG),
+    "nm_elevator_rate": ("deg/s", _DEG), "nm_throttle": ("-", 1.0), "nm_throttle_rate": ("1/s", 1.0),
+    "pitch_cue": ("deg", _DEG), "rate_cue": ("deg/s", _DEG), "pitch_error_integral": ("deg s", _DEG),
     "pitch_lag1": ("deg", _DEG), "pitch_lag2": ("deg", _DEG),
     "nx": ("-", 1.0), "ny": ("-", 1.0), "nx_flight_path": ("-", 1.0), "ny_flight_path": ("-", 1.0),
     "nx_excess_thrust": ("-", 1.0), "thrust": ("N", 1.0), "aero_lift": ("N", 1.0), "aero_drag": ("N", 1.0),
