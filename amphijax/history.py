@@ -14,13 +14,15 @@ from .dynamics import excess_thrust_load_factor, flight_path_load_factors, force
 from .state import NAMES, unpack, variables
 
 #: The record's columns after the state, in order: load factors (body and flight-path axes, and
-#: thrust minus drag), thrust and aerodynamic lift and drag [N], water force terms [N], λ [-],
+#: thrust minus drag), thrust and aerodynamic lift and drag [N], the whole water force aft and up
+#: (water resistance and water load) and its terms [N], λ [-],
 #: water moment and its terms (forebody buoyancy, planing lift, drag and friction; the afterbody;
 #: damping), the afterbody's buoyancy and lift [N] and the step's ventilated fraction [-], aerodynamic
 #: and thrust moments about the CG [N m], the pilot's pitch reference [rad], airspeed [m/s] and
 #: the elevator [rad] and throttle [-] commands.
 FORCE_COLUMNS = ("nx", "ny", "nx_flight_path", "ny_flight_path", "nx_excess_thrust", "thrust", "aero_lift",
-                 "aero_drag", "buoyancy", "planing_lift", "friction", "afterbody_friction", "pressure_drag", "spray",
+                 "aero_drag", "water_resistance", "water_load",
+                 "buoyancy", "planing_lift", "friction", "afterbody_friction", "pressure_drag", "spray",
                  "wave", "mean_ratio", "water_moment", "buoyancy_moment", "planing_moment", "water_drag_moment",
                  "afterbody_moment", "water_damping_moment", "afterbody_buoyancy", "afterbody_lift", "ventilation",
                  "aero_moment", "thrust_moment", "pitch_reference", "speed",
@@ -38,7 +40,8 @@ def record(t, y, args) -> dict:
     out = variables(s)
     out.update(nx=nx, ny=ny, nx_flight_path=nx_path, ny_flight_path=ny_path,
                nx_excess_thrust=excess_thrust_load_factor(f, weight), thrust=f.thrust,
-               aero_lift=f.lift, aero_drag=f.drag, buoyancy=w.buoyancy, planing_lift=w.planing_lift,
+               aero_lift=f.lift, aero_drag=f.drag, water_resistance=-w.forward, water_load=w.up,
+               buoyancy=w.buoyancy, planing_lift=w.planing_lift,
                friction=w.friction, afterbody_friction=w.afterbody_friction,
                pressure_drag=w.pressure_drag, spray=w.spray, wave=w.wave,
                mean_ratio=w.mean_ratio, water_moment=w.moment, aero_moment=f.aero_moment,
@@ -80,6 +83,7 @@ CSV_UNITS = {
     "pitch_lag1": ("deg", _DEG), "pitch_lag2": ("deg", _DEG),
     "nx": ("-", 1.0), "ny": ("-", 1.0), "nx_flight_path": ("-", 1.0), "ny_flight_path": ("-", 1.0),
     "nx_excess_thrust": ("-", 1.0), "thrust": ("N", 1.0), "aero_lift": ("N", 1.0), "aero_drag": ("N", 1.0),
+    "water_resistance": ("N", 1.0), "water_load": ("N", 1.0),
     "buoyancy": ("N", 1.0), "planing_lift": ("N", 1.0), "friction": ("N", 1.0), "afterbody_friction": ("N", 1.0),
     "pressure_drag": ("N", 1.0), "spray": ("N", 1.0), "wave": ("N", 1.0), "mean_ratio": ("-", 1.0),
     "water_moment": ("N m", 1.0), "buoyancy_moment": ("N m", 1.0), "planing_moment": ("N m", 1.0),

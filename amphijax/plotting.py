@@ -100,3 +100,62 @@ def tornado_chart(view, values, quantities, jacobian, names_units, path, aircraf
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
+
+
+def hump_figure(hist, weight, beam, deadrise, path, title="amphijax water run"):
+    """The designer's water-run chart of one takeoff, against the forward speed over the water run:
+    the hump (water resistance, thrust and aerodynamic drag over the weight), the trim with Day &
+    Haag's critical trim where its chart applies (prismatic planing boats porpoise above it;
+    Savitsky 1964, Fig. 18; a stepped hull's own limits differ), the forebody's wetted
+    length-beam ratio λ and the step's ventilated fraction (``afterbody_model = "wake"``), and
+    the pitching moment about the CG by term (nose-up positive). ``weight`` [N], ``beam`` [m],
+    ``deadrise`` (at the step) [rad]."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from .hydro.planing import critical_trim_on_chart
+    from .trimtrack import MOMENT_BUDGET
+
+    water = np.asarray(hist["on_water"], dtype=bool)
+    v = hist["forward_speed"][water]
+    fig, ax = plt.subplots(2, 2, figsize=(13, 8.5), sharex=True)
+    a = ax[0, 0]
+    a.plot(v, hist["water_resistance"][water] / weight, label="water resistance")
+    a.plot(v, hist["thrust"][water] / weight, label="thrust")
+    a.plot(v, hist["aero_drag"][water] / weight, label="aerodynamic drag")
+    a.set_ylabel("force / weight [-]")
+    a.set_title("the hump: water resistance against thrust")
+    a.legend(fontsize="small")
+    a = ax[0, 1]
+    a.plot(v, np.degrees(hist["pitch"][water]), label="trim (pitch) of the run")
+    critical = critical_trim_on_chart(hist["water_load"][water], v, beam, deadrise)
+    if np.isfinite(critical).any():
+        a.plot(v, critical, "--", color="C3", lw=0.9,
+               label="Day & Haag critical trim: planing boats porpoise above (Savitsky 1964)")
+    a.set_ylabel("trim [deg]")
+    a.set_title("trim track of the run")
+    a.legend(fontsize="small")
+    a = ax[1, 0]
+    a.plot(v, hist["mean_ratio"][water], label="forebody λ (mean wetted length / beam)")
+    if np.any(hist["ventilation"][water] > 0):  # the afterbody-in-the-wake model only
+        a.plot(v, hist["ventilation"][water], label="step ventilated fraction")
+    a.set_ylabel("[-]")
+    a.set_title("wetted length and step ventilation")
+    a.legend(fontsize="small")
+    a = ax[1, 1]
+    for key, label in MOMENT_BUDGET:
+        a.plot(v, hist[key][water] / 1e3, label=label)
+    a.axhline(0.0, color="k", lw=0.6)
+    a.set_ylabel("pitching moment, nose-up + [kN m]")
+    a.set_title("what holds the trim: moment about the CG by term")
+    a.legend(fontsize="x-small", ncol=2)
+    for x in ax[-1]:
+        x.set_xlabel("forward speed on the water [m/s]")
+    for x in ax.flat:
+        x.grid(alpha=0.3)
+    fig.suptitle(f"{title}: water run against speed")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)

@@ -32,6 +32,13 @@ from .propulsion import EngineState
 from .solve import PITCH_LIMIT, rest_wave_table
 from .state import State
 
+#: (name, label) of the pitching-moment budget about the CG by term, in the order the charts draw
+#: them: the name of the :class:`TrimPoint` field and of the takeoff's history column alike.
+MOMENT_BUDGET = (("buoyancy_moment", "forebody buoyancy"), ("planing_moment", "planing lift"),
+                 ("water_drag_moment", "water drag and friction"),
+                 ("afterbody_moment", "afterbody (buoyancy, lift, drag)"), ("water_damping_moment", "water damping"),
+                 ("thrust_moment", "thrust"), ("aero_moment", "aerodynamics"))
+
 
 class TrimPoint(eqx.Module):
     """The steady equilibrium at each speed (arrays along the speeds). SI units, radians."""

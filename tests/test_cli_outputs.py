@@ -222,6 +222,7 @@ def test_every_status_has_honest_json_and_files(tmp_path, capsys, reference_airc
     if status is not Status.LIFTED_OFF:
         assert out["status_detail"].endswith(status.advice)
     assert (tmp_path / "out" / "takeoff.png").stat().st_size > 10_000
+    assert (tmp_path / "out" / "hump.png").stat().st_size > 10_000  # every design here has a water run
     text = (tmp_path / "out" / "history.csv").read_text().splitlines()
     header = text[0].split(",")  # the header always, a unit in every name; the rows the run reached
     assert header[0] == "time [s]" and "pitch [deg]" in header and header[-1] == "status"

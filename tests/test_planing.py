@@ -306,3 +306,18 @@ def test_pitch_heave_stability_matches_openplaning(case):
     margin = np.degrees(float(point.trim - point.porpoising_critical_trim))
     if abs(margin) >= 0.5:
         assert (growth > 0) == (margin > 0), (margin, growth)
+
+
+def test_critical_trim_only_where_the_chart_applies():
+    """critical_trim_on_chart: Day & Haag's trim where x = √(C_L/2) lies in 0.13-0.30 and
+    C_V ≥ 3; NaN elsewhere (a hump speed, a light load, a heavy one)."""
+    from amphijax.hydro.planing import critical_trim_on_chart, porpoising_critical_trim
+
+    beam, beta = 3.8, np.radians(20.0)
+    v_hump, v = 2.5 * np.sqrt(G * beam), 5.0 * np.sqrt(G * beam)  # C_V 2.5 and 5
+    q = 0.5 * RHO_WATER * v * v * beam * beam
+    loads = np.array([2 * 0.2**2 * q, 2 * 0.1**2 * q, 2 * 0.35**2 * q])  # x = 0.2, 0.1, 0.35
+    got = critical_trim_on_chart(loads, np.full(3, v), beam, beta)
+    want = np.degrees(float(porpoising_critical_trim(2 * 0.2**2, beta)))
+    assert got[0] == pytest.approx(want, rel=1e-9) and np.isnan(got[1]) and np.isnan(got[2])
+    assert np.isnan(critical_trim_on_chart(loads[:1] * (v_hump / v) ** 2, np.array([v_hump]), beam, beta)[0])

@@ -39,14 +39,22 @@ def cmd_takeoff(args):
     hist = run.history
     ref = flight_test(ac.flight_test) if ac.flight_test else None  # compare only with this aircraft's own test
     if args.out:
+        from ..constants import G
         from ..history import write_csv
-        from ..plotting import takeoff_figure
+        from ..plotting import hump_figure, takeoff_figure
 
         out = Path(args.out)
         out.mkdir(parents=True, exist_ok=True)
+        files = [out / "takeoff.png"]
         with written(out / "takeoff.png") as tmp:
             takeoff_figure(hist, ind, ref, tmp, title=f"{ac.name} water takeoff",
                            screen_height=float(ac.run.screen_height))
+        if hist["on_water"].sum() >= 2:  # the water run's chart, when there is a water run to draw
+            files.append(out / "hump.png")
+            with written(out / "hump.png") as tmp:
+                hump_figure(hist, float(ac.mass.mass) * G, float(ac.hull.beam), float(ac.hull.step_deadrise), tmp,
+                            title=f"{ac.name}")
+        files.append(out / "history.csv")
         with written(out / "history.csv") as tmp:
             write_csv(tmp, hist, status.label)
     code = 0 if status == 0 else 1
@@ -62,7 +70,7 @@ def cmd_takeoff(args):
     else:
         _comparison(ac, ind, ref)
     if args.out:
-        print(f"wrote {Path(args.out) / 'takeoff.png'} and {Path(args.out) / 'history.csv'}")
+        print("wrote " + ", ".join(str(f) for f in files))
     return code
 
 
@@ -88,6 +96,6 @@ def add_parser(sub):
     """Register ``amphijax takeoff`` on an argparse subparsers object."""
     t = sub.add_parser("takeoff", help="simulate the takeoff and compare with the flight test")
     t.add_argument("aircraft", nargs="?", default="ag600-class", help="built-in name or .toml path")
-    t.add_argument("--out", type=out_directory(), help="directory for takeoff.png and history.csv")
+    t.add_argument("--out", type=out_directory(), help="directory for takeoff.png, hump.png and history.csv")
     t.add_argument("--json", action="store_true", help="print one JSON object of indicators")
     t.set_defaults(func=cmd_takeoff)

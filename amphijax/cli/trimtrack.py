@@ -10,13 +10,9 @@ pitching-moment budget by term, for each held elevator (:mod:`amphijax.trimtrack
 import math
 from pathlib import Path
 
+from ..trimtrack import MOMENT_BUDGET as BUDGET
 from ._common import checked, finite, int_at_least, out_directory, print_json, setup_jax, written
 
-#: (TrimPoint field, label) of the pitching-moment budget, in the order the chart draws them
-BUDGET = (("buoyancy_moment", "forebody buoyancy"), ("planing_moment", "planing lift"),
-          ("water_drag_moment", "water drag and friction"), ("afterbody_moment", "afterbody (buoyancy, lift, drag)"),
-          ("water_damping_moment", "water damping"),
-          ("thrust_moment", "thrust"), ("aero_moment", "aerodynamics"))
 
 
 def add_parser(sub):
@@ -44,7 +40,7 @@ def cmd_trimtrack(args):
 
     from ..aircraft import load_aircraft
     from ..constants import G, RHO_AIR, RHO_WATER
-    from ..hydro.planing import porpoising_critical_trim
+    from ..hydro.planing import critical_trim_on_chart
     from ..trimtrack import pitch_heave_modes, trim_track
 
     ac = load_aircraft(args.aircraft)
@@ -69,10 +65,7 @@ def cmd_trimtrack(args):
     for e in elevators:
         tr, modes = jax.tree.map(np.asarray, run(ac, np.radians(e)))
         ok = tr.converged
-        cl = tr.water_load / (0.5 * RHO_WATER * speeds**2 * beam**2)
-        x = np.sqrt(np.maximum(cl, 0.0) / 2.0)
-        chart = ok & (x >= 0.13) & (x <= 0.30) & (speeds / math.sqrt(G * beam) >= 3.0)
-        critical = np.where(chart, np.degrees(np.asarray(porpoising_critical_trim(cl, beta))), np.nan)
+        critical = np.where(ok, critical_trim_on_chart(tr.water_load, speeds, beam, beta, g=G, rho=RHO_WATER), np.nan)
         last = float(speeds[ok][-1]) if ok.any() else None
         tracks.append({"elevator_deg": e, "track": tr, "modes": modes, "ok": ok, "critical": critical, "last": last})
     complete = all(t["ok"].all() for t in tracks)

@@ -7,6 +7,7 @@ finite on a dry hull and at zero speed.
 
 import jax.numpy as jnp
 
+from ..constants import G, RHO_WATER
 from ..smooth import soft_relu
 
 _LAMBDA_EPS = 1e-3  # λ below which λ^0.5 is replaced by a smooth surrogate [-]
@@ -91,3 +92,21 @@ def porpoising_critical_trim(lift_coefficient_b2, deadrise):
         + t20 * b * (b - 10.0) / 200.0
     )
     return jnp.radians(tcrit)
+
+
+#: Where the Day & Haag chart applies (Savitsky 1964, Fig. 18): x = √(C_L/2) and C_V ≥ 3.
+CHART_X = (0.13, 0.30)
+CHART_MIN_SPEED_COEFFICIENT = 3.0
+
+
+def critical_trim_on_chart(water_load, speed, beam, deadrise, g=G, rho=RHO_WATER):
+    """Day & Haag's critical trim [deg] (:func:`porpoising_critical_trim`) at each point, NaN
+    where the chart does not apply (x = √(C_L/2) outside 0.13-0.30, or C_V < 3). NumPy in and
+    out, for charts: ``water_load`` [N], ``speed`` [m/s], ``beam`` [m], ``deadrise`` [rad]."""
+    import numpy as np
+
+    speed = np.asarray(speed, dtype=float)
+    cl = np.asarray(water_load, dtype=float) / (0.5 * rho * np.maximum(speed, 1e-9) ** 2 * beam**2)
+    x = np.sqrt(np.maximum(cl, 0.0) / 2.0)
+    chart = (x >= CHART_X[0]) & (x <= CHART_X[1]) & (speed / np.sqrt(g * beam) >= CHART_MIN_SPEED_COEFFICIENT)
+    return np.where(chart, np.degrees(np.asarray(porpoising_critical_trim(cl, deadrise))), np.nan)
