@@ -239,3 +239,26 @@ def test_montecarlo_study_status():
     assert study_status(np.array([True, True])) == "every sample lifted off"
     assert study_status(np.array([True, False, False])) == "1 of 3 samples lifted off"
     assert study_status(np.array([False, False])) == "no sample lifted off"
+
+
+def test_cache_location_is_said_once_and_no_cache_disables_it(tmp_path):
+    """The first command that makes the compilation cache says where it is on stderr, once;
+    ``--no-cache`` reads and writes none (subprocesses: JAX decides once per process)."""
+    import os
+    import subprocess
+    import sys
+
+    env = {k: v for k, v in os.environ.items() if k != "JAX_COMPILATION_CACHE_DIR"} | {"HOME": str(tmp_path)}
+    cache = tmp_path / ".cache" / "amphijax" / "jax"
+
+    def run(*extra):
+        return subprocess.run([sys.executable, "-m", "amphijax.cli", *extra, "hydrostatics", "--json"], env=env,
+                              capture_output=True, text=True, timeout=300)
+
+    off = run("--no-cache")
+    assert off.returncode == 0 and strict(off.stdout)["status"] == "afloat"
+    assert not cache.exists() and "cached in" not in off.stderr
+    first, second = run(), run()
+    assert first.returncode == second.returncode == 0
+    assert f"cached in {cache}" in first.stderr and "--no-cache" in first.stderr
+    assert "cached in" not in second.stderr and cache.is_dir()

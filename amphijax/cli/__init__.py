@@ -7,7 +7,7 @@ prints. Bad input exits with code 2 and one clear line (no traceback unless ``--
 import argparse
 import sys
 
-from . import montecarlo, takeoff, trimtrack
+from . import _common, montecarlo, takeoff, trimtrack
 from ._common import in_range, out_directory
 from .hydrostatics import cmd_hydrostatics
 from .planing import cmd_planing
@@ -24,6 +24,9 @@ def build_parser():
     """The argument parser of every command."""
     p = argparse.ArgumentParser(prog="amphijax", description="Differentiable water-takeoff simulation of flying boats")
     p.add_argument("--debug", action="store_true", help="show tracebacks")
+    p.add_argument("--no-cache", action="store_true",
+                   help="do not read or write the compilation cache (default: JAX_COMPILATION_CACHE_DIR or "
+                        "~/.cache/amphijax/jax)")
     p.add_argument("--version", action="version", version=f"amphijax {_version()}")
     sub = p.add_subparsers(dest="command", required=True)
 
@@ -91,6 +94,7 @@ def main(argv=None):
 
     parser = build_parser()
     args = parser.parse_args(argv)
+    _common.CACHE_ENABLED = not args.no_cache
     _show_units_warnings()
     try:
         return args.func(args)

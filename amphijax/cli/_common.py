@@ -8,14 +8,32 @@ import sys
 from pathlib import Path
 
 
+#: False after ``amphijax --no-cache``: compile everything afresh, read and write no cache
+CACHE_ENABLED = True
+
+
+def cache_directory() -> Path:
+    """Where the commands keep compiled programs: ``JAX_COMPILATION_CACHE_DIR`` if set, else
+    ``~/.cache/amphijax/jax``."""
+    return Path(os.environ.get("JAX_COMPILATION_CACHE_DIR") or Path.home() / ".cache" / "amphijax" / "jax")
+
+
 def setup_jax():
-    """float64 and the persistent compilation cache (``JAX_COMPILATION_CACHE_DIR`` or
-    ``~/.cache/amphijax/jax``); returns the jax module."""
+    """float64 and JAX's persistent compilation cache in :func:`cache_directory` (off with
+    ``amphijax --no-cache``); the first time the directory is made, one stderr line says where it
+    is and how to move or disable it. Returns the jax module."""
     import jax
 
     jax.config.update("jax_enable_x64", True)
-    cache = os.environ.get("JAX_COMPILATION_CACHE_DIR") or str(Path.home() / ".cache" / "amphijax" / "jax")
-    jax.config.update("jax_compilation_cache_dir", cache)
+    if not CACHE_ENABLED:
+        jax.config.update("jax_enable_compilation_cache", False)
+        return jax
+    cache = cache_directory()
+    if not cache.exists():
+        print(f"amphijax: compiled programs are cached in {cache} (move it: JAX_COMPILATION_CACHE_DIR=DIR; "
+              "disable it: amphijax --no-cache ...)", file=sys.stderr)
+    jax.config.update("jax_enable_compilation_cache", True)
+    jax.config.update("jax_compilation_cache_dir", str(cache))
     jax.config.update("jax_persistent_cache_min_compile_time_secs", 0.5)
     return jax
 
