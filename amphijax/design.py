@@ -37,6 +37,8 @@ class Parameter:
     get: Callable  # aircraft -> file-unit scalar
     set: Callable  # (aircraft, file-unit scalar) -> aircraft
     doc: str = ""
+    lo: float | int | None = None  # the aircraft file's allowed range [file units] (None: unbounded)
+    hi: float | int | None = None
 
 
 def _leaf_parameter(section, attr, name, f, index=None) -> Parameter:
@@ -63,7 +65,7 @@ def _leaf_parameter(section, attr, name, f, index=None) -> Parameter:
         return eqx.tree_at(lambda a: getattr(getattr(a, attr), name), ac, new)
 
     label = f"{section}.{f.key}" + ("" if index is None else f"[{index}]")
-    return Parameter(label, f.unit or "-", section, f.key, get, set_, f.doc)
+    return Parameter(label, f.unit or "-", section, f.key, get, set_, f.doc, f.lo, f.hi)
 
 
 def _float_leaves() -> dict[str, tuple]:
@@ -93,7 +95,8 @@ def _step_deadrise_set(ac, v):
 DERIVED: dict[str, Parameter] = {
     "hull.step_deadrise_deg": Parameter(
         "hull.step_deadrise_deg", "deg", "hull", "deadrise_deg", _step_deadrise_get, _step_deadrise_set,
-        "deadrise at the step; shifts the whole deadrise distribution"),
+        "deadrise at the step; shifts the whole deadrise distribution",
+        LEAVES["hull.deadrise_deg"][3].lo, LEAVES["hull.deadrise_deg"][3].hi),
 }
 
 _INDEXED = re.compile(r"^(?P<base>[a-z_]+\.[a-z0-9_]+)\[(?P<i>-?\d+)\]$")

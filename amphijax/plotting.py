@@ -80,27 +80,41 @@ def _panels(hist, reference):
     ]
 
 
-def tornado_chart(view, values, quantities, jacobian, names_units, path, aircraft_name):
-    """Normalised elasticities (∂ln q / ∂ln p) of each performance quantity, as a tornado."""
+#: The tornado hatches an effect larger than this fraction of the quantity: the AD slope times
+#: the change is then a long linear extrapolation.
+LINEAR_LIMIT = 0.25
+
+
+def tornado_chart(view, changes, quantities, jacobian, names_units, path, aircraft_name):
+    """The effect of a stated change of each parameter (``changes`` [file units],
+    :func:`amphijax.sensitivity.stated_changes`) on each performance quantity, linear from the AD
+    Jacobian (Δq = ∂q/∂p · Δp), as a tornado: the bar right of the value is +Δp, left −Δp."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, axes = plt.subplots(1, len(names_units), figsize=(5 * len(names_units), 4.5), sharey=True)
+    changes = np.asarray(changes, dtype=float)
+    labels = np.array([f"{n} ±{d:.3g} {u}" for n, d, u in zip(view.names, changes, view.units)])
+    fig, axes = plt.subplots(1, len(names_units), figsize=(5.5 * len(names_units), 4.8), sharey=True)
+    order = np.argsort(np.abs(jacobian[0] * changes))  # one order for every panel: the first quantity's
     for ax, (qi, (q, unit)) in zip(axes, enumerate(names_units)):
-        el = jacobian[qi] * values / quantities[qi]
-        order = np.argsort(np.abs(el))
-        ax.barh(np.array(view.names)[order], el[order], color=np.where(el[order] > 0, "C3", "C0"))
+        effect = jacobian[qi] * changes
+        big = np.abs(effect[order]) > LINEAR_LIMIT * abs(quantities[qi])  # a linear estimate too far out
+        ax.barh(labels[order], effect[order], color="C3", label="+Δp", hatch=["//" if b else "" for b in big])
+        ax.barh(labels[order], -effect[order], color="C0", label="−Δp", hatch=["//" if b else "" for b in big])
+        if big.any():
+            ax.text(0.02, 0.02, f"hatched: over {LINEAR_LIMIT:.0%} of the value, a linear estimate;\n"
+                    "state a smaller change (--change NAME=D)", transform=ax.transAxes, fontsize="x-small")
         ax.axvline(0, color="k", lw=0.8)
-        ax.set_xlabel(f"elasticity of {q} [-]")
+        ax.set_xlabel(f"change of {q} [{unit}]")
         ax.set_title(f"{q} = {quantities[qi]:.5g} {unit}")
         ax.grid(alpha=0.3, axis="x")
-    fig.suptitle(f"{aircraft_name}: design sensitivity (AD through the takeoff)")
+    axes[0].legend(loc="lower right", fontsize="small")
+    fig.suptitle(f"{aircraft_name}: effect of the stated change of each parameter (AD through the takeoff)")
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
-
 
 def hump_figure(hist, weight, beam, deadrise, path, title="amphijax water run"):
     """The designer's water-run chart of one takeoff, against the forward speed over the water run:

@@ -87,3 +87,42 @@ def finite_difference_jacobian(ac, view, v0, accuracy=CHECK_ACCURACY, relative_s
         e[i] = h
         cols.append((np.asarray(run(jnp.asarray(v0 + e))) - np.asarray(run(jnp.asarray(v0 - e)))) / (2 * h))
     return np.stack(cols, axis=1)
+
+
+#: The tornado chart's stated change: 5 % of a scale a designer would move the parameter over.
+CHANGE_FRACTION = 0.05
+
+
+def stated_changes(ac, view, values, given=None):
+    """The change of each design parameter the tornado chart shows the effect of [file units].
+
+    ``given`` (name -> change) first; then, for a position or length in metres, 5 % of the
+    hull's beam (flying-boat hull practice states the step and the CG in beams: NACA TR 870's CG
+    range of 0.2-0.35 beam ahead of the step is 0.15 beam wide); for any other parameter 5 % of
+    its value, or, at a value of 0, 5 % of the range the aircraft file allows. So a parameter at
+    0 (the reference's step position, the speed loop's gain) shows its effect, which an
+    elasticity (0 at a zero value) cannot.
+
+    Raises:
+        ValueError: naming a parameter none of the rules sizes (unbounded and zero): give it.
+    """
+    import numpy as np
+
+    given = dict(given or {})
+    beam = float(ac.hull.beam)
+    out = []
+    for p, v in zip(view.parameters, np.asarray(values, dtype=float)):
+        if p.name in given:
+            out.append(float(given.pop(p.name)))
+        elif p.unit == "m":
+            out.append(CHANGE_FRACTION * beam)
+        elif v != 0.0:
+            out.append(CHANGE_FRACTION * abs(float(v)))
+        elif p.lo is not None and p.hi is not None and np.isfinite(p.hi - p.lo):
+            out.append(CHANGE_FRACTION * (float(p.hi) - float(p.lo)))
+        else:
+            raise ValueError(f"{p.name}: no stated change (unbounded and 0 here); give one with --change {p.name}=D")
+    if given:
+        raise ValueError(f"--change names a parameter not in the design: {sorted(given)}; "
+                         f"the design is {list(view.names)}")
+    return np.asarray(out)

@@ -1,9 +1,12 @@
 """Honest CLI outputs: strict JSON with a status in every command, no numbers from failed solves,
 ranges on the planing options, and output paths checked before any work (exit 2, one line)."""
 
+import contextlib
+import dataclasses
 import json
 import math
 import re
+import types
 
 import numpy as np
 import pytest
@@ -262,3 +265,42 @@ def test_cache_location_is_said_once_and_no_cache_disables_it(tmp_path):
     assert first.returncode == second.returncode == 0
     assert f"cached in {cache}" in first.stderr and "--no-cache" in first.stderr
     assert "cached in" not in second.stderr and cache.is_dir()
+
+
+def test_tornado_shows_the_effect_of_a_stated_change(reference_aircraft, tmp_path, capsys):
+    """stated_changes: positions 5 % of the beam (the reference's step at 0 m too), other
+    parameters 5 % of their value, or of the file's range at 0; a given change wins; a change no
+    rule can size, or one for a parameter outside the design, is a one-line error (exit 2, before
+    any run). The tornado and the JSON report Δq = ∂q/∂p · Δp."""
+    from amphijax.cli.sensitivity import summary
+    from amphijax.plotting import tornado_chart
+    from amphijax.sensitivity import DEFAULT_DESIGN, QUANTITIES, stated_changes
+
+    ac = reference_aircraft
+    view = DesignView(DEFAULT_DESIGN)
+    v = np.asarray(view.values(ac))
+    d = dict(zip(view.names, stated_changes(ac, view, v)))
+    beam = float(ac.hull.beam)
+    assert d["hull.step_x_m"] == pytest.approx(0.05 * beam) and v[0] == 0.0
+    assert d["mass.cg_z_m"] == pytest.approx(0.05 * beam)
+    assert d["pilot.pitch_gain"] == pytest.approx(0.05 * float(ac.pilot.pitch_gain), rel=1e-6)
+    assert d["hull.step_deadrise_deg"] == pytest.approx(1.1, rel=1e-6)
+    assert d["pilot.speed_gain_per_mps"] == pytest.approx(0.05 * 10.0)  # at 0: 5 % of the file's 0-10
+    assert stated_changes(ac, view, v, {"hull.step_x_m": 0.5})[0] == 0.5
+    with pytest.raises(ValueError, match="hull.keel_z_m"):
+        stated_changes(ac, view, v, {"hull.keel_z_m[3]": 0.1})
+    free = dataclasses.replace(view.parameters[4], name="pilot.free_gain", lo=None, hi=None)  # unbounded, at 0
+    with pytest.raises(ValueError, match="pilot.free_gain.*--change pilot.free_gain=D"):
+        stated_changes(ac, types.SimpleNamespace(parameters=(free,), names=(free.name,)), np.zeros(1))
+    jac = np.arange(3 * len(v), dtype=float).reshape(3, -1) + 1.0
+    changes = stated_changes(ac, view, v)
+    out = strict(dumps(summary(view, v, np.array([700.0, 30.0, 1000.0]), jac, Status.LIFTED_OFF, changes=changes)))
+    assert out["change"]["hull.step_x_m"] == pytest.approx(0.05 * beam)
+    assert out["liftoff_distance_m"]["effect"]["hull.step_x_m"] == pytest.approx(jac[0, 0] * 0.05 * beam)
+    tornado_chart(view, changes, np.array([700.0, 30.0, 1000.0]), jac, QUANTITIES, tmp_path / "t.png", ac.name)
+    assert (tmp_path / "t.png").stat().st_size > 10_000
+    for bad in (["--change", "hull.step_x_m"], ["--change", "hull.step_x_m=-1"], ["--change", "nope=0.1"]):
+        with pytest.raises(SystemExit) if bad[1] != "nope=0.1" else contextlib.nullcontext():
+            code = main(["sensitivity", *bad])
+            assert code == 2
+        assert "--change" in capsys.readouterr().err

@@ -11,7 +11,7 @@ from . import _common, montecarlo, takeoff, trimtrack
 from ._common import in_range, out_directory
 from .hydrostatics import cmd_hydrostatics
 from .planing import cmd_planing
-from .sensitivity import cmd_sensitivity
+from .sensitivity import cmd_sensitivity, design_change
 
 
 def _version() -> str:
@@ -37,6 +37,9 @@ def build_parser():
     se.add_argument("--check", action="store_true", help="add central finite differences (float64)")
     se.add_argument("--json", action="store_true")
     se.add_argument("--out", type=out_directory(), help="directory for tornado.png")
+    se.add_argument("--change", type=design_change, action="append", metavar="NAME=D",
+                    help="the tornado's change of a parameter [file units] (default: 5 %% of the beam for "
+                         "positions, 5 %% of the value, or of the file's range at 0)")
     se.set_defaults(func=cmd_sensitivity)
 
     montecarlo.add_parser(sub)

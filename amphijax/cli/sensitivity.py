@@ -3,7 +3,7 @@
 import sys
 from pathlib import Path
 
-from ._common import print_json, setup_jax, written
+from ._common import fail, print_json, setup_jax, written
 
 
 def reached(status) -> list[bool]:
@@ -14,18 +14,23 @@ def reached(status) -> list[bool]:
     return [status.lifted_off, status.lifted_off, status is Status.LIFTED_OFF]
 
 
-def summary(view, v0, values, jac, status, fd=None) -> dict:
-    """The JSON-able report: status, and per quantity its value, gradient and elasticity in file
+def summary(view, v0, values, jac, status, fd=None, changes=None) -> dict:
+    """The JSON-able report: status, the stated change of each parameter (with ``changes``), and
+    per quantity its value, gradient, elasticity and the effect of each stated change, in file
     units (and the FD check); a quantity the takeoff did not reach is None (no value, no gradient)."""
     from ..sensitivity import QUANTITIES
 
     out = {"status": status.label, "status_detail": status.describe()}
+    if changes is not None:
+        out["change"] = {n: float(d) for n, d in zip(view.names, changes)}
     for qi, ((q, _), exists) in enumerate(zip(QUANTITIES, reached(status))):
         if not exists:
             out[q] = None
             continue
         entry = {"value": float(values[qi]), "grad": {n: float(jac[qi, j]) for j, n in enumerate(view.names)}}
         entry["elasticity"] = {n: float(jac[qi, j] * v0[j] / values[qi]) for j, n in enumerate(view.names)}
+        if changes is not None:
+            entry["effect"] = {n: float(jac[qi, j] * changes[j]) for j, n in enumerate(view.names)}
         if fd is not None:
             entry["fd"] = {n: float(fd[qi, j]) for j, n in enumerate(view.names)}
             entry["rel_err"] = {n: float(abs(jac[qi, j] - fd[qi, j]) / max(abs(fd[qi, j]), 1e-12))
@@ -39,21 +44,27 @@ def cmd_sensitivity(args):
     setup_jax()
 
     from ..aircraft import load_aircraft
-    from ..sensitivity import QUANTITIES, design_jacobian, finite_difference_jacobian
+    from ..design import DesignView
+    from ..sensitivity import DEFAULT_DESIGN, QUANTITIES, design_jacobian, finite_difference_jacobian, stated_changes
     from ..status import Status
 
     ac = load_aircraft(args.aircraft)
-    view, v0, values, jac, status = design_jacobian(ac)
+    design = DesignView(DEFAULT_DESIGN)
+    try:
+        changes = stated_changes(ac, design, design.values(ac), dict(args.change or ()))
+    except ValueError as err:
+        return fail(str(err))
+    view, v0, values, jac, status = design_jacobian(ac, design.names)
     status = Status(status)
     exists = reached(status)
     fd = finite_difference_jacobian(ac, view, v0) if args.check and any(exists) else None
-    out = summary(view, v0, values, jac, status, fd)
+    out = summary(view, v0, values, jac, status, fd, changes)
     if args.out and all(exists):
         from ..plotting import tornado_chart
 
         Path(args.out).mkdir(parents=True, exist_ok=True)
         with written(Path(args.out) / "tornado.png") as tmp:
-            tornado_chart(view, v0, values, jac, QUANTITIES, tmp, ac.name)
+            tornado_chart(view, changes, values, jac, QUANTITIES, tmp, ac.name)
     elif args.out:
         print(f"note: no tornado chart in {args.out}: the takeoff ended '{status.label}', its gradients do not "
               "all exist", file=sys.stderr)
@@ -78,3 +89,19 @@ def cmd_sensitivity(args):
     if args.out and all(exists):
         print(f"wrote {Path(args.out) / 'tornado.png'}")
     return 0 if status == 0 else 1
+
+
+def design_change(text):
+    """``--change NAME=D``: (name, change [file units]) (an argparse type)."""
+    import argparse
+    import math
+
+    name, sep, value = text.partition("=")
+    try:
+        d = float(value)
+    except ValueError:
+        d = math.nan
+    if not sep or not name or not math.isfinite(d) or d <= 0:
+        raise argparse.ArgumentTypeError(f"--change must be NAME=D with D > 0 in the file's unit, got {text!r} "
+                                         "(e.g. --change hull.step_x_m=0.2)")
+    return name, d
