@@ -10,7 +10,7 @@ export MPLBACKEND := Agg
 # takeoffs 0.62 -> 0.54 s); results move by round-off only (1e-12 relative in the liftoff distance).
 export XLA_FLAGS ?= --xla_cpu_use_fusion_emitters=false
 
-.PHONY: takeoff test check lint bench hydrostatics clean
+.PHONY: takeoff test check lint bench docs hydrostatics clean
 
 $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
@@ -27,7 +27,7 @@ hydrostatics: $(STAMP)
 	$(BIN)/amphijax hydrostatics ag600-class
 
 lint: $(STAMP)
-	$(BIN)/ruff check amphijax tests optimise benchmarks notebooks/src
+	$(BIN)/ruff check amphijax tests optimise benchmarks notebooks/src docs
 
 # the whole suite: lint, every test, the notebooks top to bottom in smoke mode (nbmake). Every
 # process (test workers, notebook kernels, subprocesses) sees the same two CPU devices, so that
@@ -39,8 +39,12 @@ test: lint
 check: lint
 	AMPHIJAX_SMOKE=1 JAX_NUM_CPU_DEVICES=2 $(BIN)/python -m pytest -n 2 -m "not slow" -q tests
 
+# the API reference from the docstrings (pdoc), into docs/api; any warning fails it
+docs: $(STAMP)
+	$(BIN)/python docs/build_api.py docs/api
+
 bench: $(STAMP)
 	$(BIN)/python benchmarks/run_all.py
 
 clean:
-	rm -rf $(VENV) .jax_cache out
+	rm -rf $(VENV) .jax_cache out docs/api
