@@ -304,3 +304,23 @@ def test_tornado_shows_the_effect_of_a_stated_change(reference_aircraft, tmp_pat
             code = main(["sensitivity", *bad])
             assert code == 2
         assert "--change" in capsys.readouterr().err
+
+
+def test_a_long_step_shows_its_progress_on_a_terminal_only(monkeypatch):
+    """phase: the label and the elapsed time on a terminal's stderr while the step runs; nothing
+    on a pipe or a log."""
+    import io
+    import sys
+    import time
+
+    from amphijax.cli._common import phase
+
+    class Terminal(io.StringIO):
+        def isatty(self):
+            return True
+
+    for stream, shown in ((Terminal(), True), (io.StringIO(), False)):
+        monkeypatch.setattr(sys, "stderr", stream)
+        with phase("design Jacobian", interval=0.05):
+            time.sleep(0.3)
+        assert ("design Jacobian: 00:00" in stream.getvalue()) == shown, stream.getvalue()

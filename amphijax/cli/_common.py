@@ -154,3 +154,33 @@ def written(path):
     finally:
         if tmp.exists():
             tmp.unlink()
+
+
+@contextlib.contextmanager
+def phase(label: str, *, interval: float = 0.5):
+    """A progress line for a long single step (a compile and solve, a Jacobian): ``label`` and
+    the elapsed time, refreshed every ``interval`` [s] on stderr while the step runs; nothing when
+    stderr is not a terminal (logs, pipes, CI). Steps made of many parts (a sweep's chunks) have
+    their own bar (:func:`amphijax.sweep.sweep`)."""
+    if not sys.stderr.isatty():
+        yield
+        return
+    import threading
+
+    from tqdm.auto import tqdm
+
+    bar = tqdm(total=None, desc=label, bar_format="{desc}: {elapsed}", file=sys.stderr, leave=False)
+    done = threading.Event()
+
+    def tick():
+        while not done.wait(interval):
+            bar.refresh()
+
+    thread = threading.Thread(target=tick, daemon=True)
+    thread.start()
+    try:
+        yield
+    finally:
+        done.set()
+        thread.join()
+        bar.close()

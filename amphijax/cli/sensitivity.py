@@ -3,7 +3,7 @@
 import sys
 from pathlib import Path
 
-from ._common import fail, print_json, setup_jax, written
+from ._common import fail, phase, print_json, setup_jax, written
 
 
 def reached(status) -> list[bool]:
@@ -54,10 +54,14 @@ def cmd_sensitivity(args):
         changes = stated_changes(ac, design, design.values(ac), dict(args.change or ()))
     except ValueError as err:
         return fail(str(err))
-    view, v0, values, jac, status = design_jacobian(ac, design.names)
+    with phase("design Jacobian (forward-mode AD through the takeoff)"):
+        view, v0, values, jac, status = design_jacobian(ac, design.names)
     status = Status(status)
     exists = reached(status)
-    fd = finite_difference_jacobian(ac, view, v0) if args.check and any(exists) else None
+    fd = None
+    if args.check and any(exists):
+        with phase("finite-difference check (two takeoffs per parameter)"):
+            fd = finite_difference_jacobian(ac, view, v0)
     out = summary(view, v0, values, jac, status, fd, changes)
     if args.out and all(exists):
         from ..plotting import tornado_chart

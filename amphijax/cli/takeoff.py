@@ -2,7 +2,7 @@
 
 from pathlib import Path
 
-from ._common import out_directory, print_json, setup_jax, written
+from ._common import out_directory, phase, print_json, setup_jax, written
 
 #: Resistance terms of the history summed for the 'no liftoff' explanation [N]
 _RESISTANCE = ("friction", "afterbody_friction", "pressure_drag", "spray", "wave", "aero_drag")
@@ -32,7 +32,8 @@ def cmd_takeoff(args):
     from ..takeoffs import takeoff
 
     ac = load_aircraft(args.aircraft)
-    run = takeoff(ac)
+    with phase(f"takeoff of {ac.name} (the first run compiles)"):
+        run = takeoff(ac)
     ind = dict(run.indicators)
     status = run.status
     detail = status_detail(ac, run)

@@ -11,7 +11,7 @@ import math
 from pathlib import Path
 
 from ..trimtrack import MOMENT_BUDGET as BUDGET
-from ._common import checked, finite, int_at_least, out_directory, print_json, setup_jax, written
+from ._common import checked, finite, int_at_least, out_directory, phase, print_json, setup_jax, written
 
 
 
@@ -63,7 +63,8 @@ def cmd_trimtrack(args):
     beam, beta = float(ac.hull.beam), float(ac.hull.step_deadrise)
     tracks = []
     for e in elevators:
-        tr, modes = jax.tree.map(np.asarray, run(ac, np.radians(e)))
+        with phase(f"trim track at elevator {e:g} deg"):
+            tr, modes = jax.tree.map(np.asarray, run(ac, np.radians(e)))
         ok = tr.converged
         critical = np.where(ok, critical_trim_on_chart(tr.water_load, speeds, beam, beta, g=G, rho=RHO_WATER), np.nan)
         last = float(speeds[ok][-1]) if ok.any() else None
