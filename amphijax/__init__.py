@@ -8,12 +8,9 @@ gradients and batches, :mod:`amphijax.sweep`). Enable float64
 sweeps.
 """
 
-import os as _os
-
-# Errors are values in amphijax (a status per takeoff); equinox's runtime checks become NaNs,
-# which that status reports, and compiled executables carry no host callbacks, so JAX's
-# persistent compilation cache can keep them. Set EQX_ON_ERROR=raise to debug.
-_os.environ.setdefault("EQX_ON_ERROR", "nan")
+# Importing amphijax changes no environment variable and no other package's settings: the
+# error mode of equinox's runtime checks is set only inside amphijax's own calls
+# (amphijax.error_mode).
 
 from .aircraft import Aircraft as Aircraft  # noqa: E402
 from .aircraft import load_aircraft as load_aircraft  # noqa: E402

@@ -31,6 +31,7 @@ from .constants import G, RHO_WATER
 from .parameters import param
 from .smooth import hermite_interp, soft_ramp, soft_relu
 from .validation import Field
+from .error_mode import scoped
 
 
 _TAN_FLOOR = float(np.tan(np.radians(0.5)))  # flat-bottom guard for 1/tan(deadrise)
@@ -335,6 +336,7 @@ class Flotation(eqx.Module):
     converged: jnp.ndarray
 
 
+@scoped
 def flotation(hull: Hull, mass, x_cg, z_cg, *, rho=RHO_WATER, g=G) -> Flotation:
     """Static draft and trim at rest: buoyancy equals weight and its moment about the CG is 0.
 

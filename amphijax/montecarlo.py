@@ -34,6 +34,7 @@ from .sensitivity import DEFAULT_DESIGN
 from .solve import rest_wave_table, simulate
 from .status import LABELS, Status
 from .sweep import DEFAULT_CHUNK, DEFAULT_LANES, SWEEP_ACCURACY, map_blocks, sample_keys, sweep
+from .error_mode import scoped
 
 #: WMO code 3700: (description, lowest and highest wave height [m], dvarv [-]).
 SEA_STATES = {
@@ -131,6 +132,7 @@ class GradientElement(eqx.Module):
         return {"distance": d, "status": status, "gradient": g}
 
 
+@scoped
 def distance_gradients(aircraft, keys, design, *, values=None, accuracy=GRADIENT_ACCURACY, lanes=4,
                        chunk_size=256, devices=None, placement="devices", progress=None):
     """Per-sample liftoff distance and its gradient with respect to ``design`` (names or a

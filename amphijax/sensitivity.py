@@ -16,6 +16,7 @@ import numpy as np
 from .design import DesignView
 from .options import Accuracy, Differentiation
 from .solve import simulate
+from .error_mode import scoped
 
 QUANTITIES = (
     ("liftoff_distance_m", "m"),
@@ -34,6 +35,7 @@ def performance(ac, accuracy=CHECK_ACCURACY, differentiation=Differentiation()):
     return jnp.stack([r.liftoff_distance, r.liftoff_time, r.screen_distance]), r.status
 
 
+@scoped
 def design_jacobian(ac, names=DEFAULT_DESIGN, accuracy=CHECK_ACCURACY, mode="forward"):
     """Values, Jacobian d(quantity)/d(parameter) in file units, and the status.
 
@@ -72,6 +74,7 @@ def _quantities(ac, view, v, accuracy):
     return performance(view.apply(ac, v), accuracy)[0]
 
 
+@scoped
 def finite_difference_jacobian(ac, view, v0, accuracy=CHECK_ACCURACY, relative_step=1e-5, columns=None):
     """Central finite differences of the same quantities, one parameter at a time [3, k]
     (``columns``: only those parameter indices, [3, len(columns)], through the same compiled

@@ -30,6 +30,7 @@ from .pilot import elevator_command, pitch_reference, sample_cue_noise, steady_p
 from .propulsion import EngineState
 from .state import State, pack, unpack, vector_field
 from .status import Status, reached_liftoff
+from .error_mode import scoped
 
 PITCH_LIMIT = np.radians(20.0)  # |θ| beyond this on the water is a nose-in or a stall [rad]
 PORPOISING_AMPLITUDE = np.radians(1.0)  # |θ − 2 lag₁θ + lag₂θ| on the water beyond this [rad]
@@ -234,6 +235,7 @@ class History(eqx.Module):
     records: dict
 
 
+@scoped
 def simulate_with_history(aircraft, *, key=None, table=None, accuracy: Accuracy = Accuracy(),
                           differentiation: Differentiation = Differentiation(), history_dt: float = 0.0,
                           history_forces: bool = True) -> tuple[TakeoffResult, History | None]:

@@ -19,6 +19,7 @@ from .hydro.added_mass import forebody_added_mass
 from .hydro.friction import friction_resistance
 from .hydro.planing import lift_coefficient, porpoising_critical_trim, pressure_centre_ratio
 from .smooth import soft_relu
+from .error_mode import scoped
 
 
 class PlaningCase(eqx.Module):
@@ -72,6 +73,7 @@ def planing_residual(case: PlaningCase, trim, cg_height, *, sink_rate=0.0, rho=R
     return vertical, moment, lengths, resistance, thrust
 
 
+@scoped
 def solve_planing(case: PlaningCase, *, rho=RHO_WATER, nu=NU_WATER, g=G) -> PlaningPoint:
     """Equilibrium trim and heave of a prismatic planing hull (optimistix Newton)."""
     weight = case.mass * g
@@ -124,6 +126,7 @@ class PlaningModes(eqx.Module):
     growth_rate: jax.Array  # the largest real part [1/s]; > 0: porpoising
 
 
+@scoped
 def planing_modes(case: PlaningCase, point: PlaningPoint, pitch_radius, *, added_mass=True, rho=RHO_WATER,
                   nu=NU_WATER, g=G) -> PlaningModes:
     """Heave-pitch stability of a prismatic hull at its equilibrium ``point`` (speed frozen).

@@ -52,6 +52,7 @@ from .design import DesignView, moves_hull_at_rest
 from .options import Accuracy
 from .solve import rest_wave_table, simulate
 from .status import LABELS, Status
+from .error_mode import scoped
 
 #: Accuracy for large sweeps: with cue noise, constant Tsit5 steps at the 20 Hz
 #: noise knots (Accuracy.fixed_step; porpoising is still detected: it is an event of the
@@ -319,6 +320,7 @@ def map_blocks(element, *, shared, per_element, n, lanes=DEFAULT_LANES, chunk_si
     return results, info
 
 
+@scoped
 def sweep(
     aircraft,
     *,

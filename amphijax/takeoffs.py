@@ -18,6 +18,7 @@ from .indicators import compute_indicators
 from .options import Accuracy, Differentiation, Output
 from .solve import TakeoffResult, rest_wave_table, simulate_with_history
 from .status import Status
+from .error_mode import scoped
 
 
 @dataclass
@@ -56,6 +57,7 @@ _LIFTOFF_ONLY = ("liftoff_time_s", "liftoff_velocity_mps", "liftoff_distance_m",
 _SCREEN_ONLY = ("screen_time_s", "screen_velocity_mps")
 
 
+@scoped
 def takeoff(aircraft, *, key=None, accuracy: Accuracy = Accuracy(),
             differentiation: Differentiation = Differentiation(), output: Output = Output()) -> Takeoff:
     """Run one takeoff of ``aircraft`` with histories and indicators.

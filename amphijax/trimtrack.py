@@ -31,6 +31,7 @@ from .pilot import CueNoise, steady_pilot_state
 from .propulsion import EngineState
 from .solve import PITCH_LIMIT, rest_wave_table
 from .state import State
+from .error_mode import scoped
 
 #: (name, label) of the pitching-moment budget about the CG by term, in the order the charts draw
 #: them: the name of the :class:`TrimPoint` field and of the takeoff's history column alike.
@@ -78,6 +79,7 @@ def _steady_args(ac) -> TakeoffArgs:
                        noise=CueNoise(values=jnp.zeros((2, 3)), rate=1.0), liftoff_time=jnp.asarray(jnp.inf))
 
 
+@scoped
 def trim_track(aircraft, speeds, *, elevator, throttle=1.0, rtol=1e-10, atol=1e-10, max_steps=64) -> TrimPoint:
     """The trim track of ``aircraft`` at ``speeds`` [m/s] (increasing, from near rest), with the
     elevator held at ``elevator`` [rad, nose-up positive] and the throttle at ``throttle`` [-].
@@ -134,6 +136,7 @@ class Modes(eqx.Module):
     period: jax.Array  # period of the least-stable oscillatory mode [s] (inf when it is not oscillatory)
 
 
+@scoped
 def pitch_heave_modes(aircraft, track: TrimPoint, *, elevator, throttle=1.0) -> Modes:
     """The hull's own pitch-heave stability at each equilibrium of ``track``: the eigenvalues of
     the motion in (heave, pitch, heave rate, pitch rate) linearised about it, with the speed

@@ -4,6 +4,8 @@ import ast
 import json
 from pathlib import Path
 
+import pytest
+
 ROOT = Path(__file__).parents[1]
 PACKAGE = ROOT / "amphijax"
 
@@ -147,3 +149,42 @@ def test_version_is_one_number_everywhere(capsys):
         main(["--version"])
     assert err.value.code == 0
     assert capsys.readouterr().out.strip() == f"amphijax {amphijax.__version__}"
+
+
+_ERROR_MODE_SCRIPT = """
+import os, re, jax
+import equinox._errors as errors
+import amphijax
+from amphijax.solve import simulate
+print("env", os.environ.get("EQX_ON_ERROR"), "after-import", errors.EQX_ON_ERROR)
+ac = amphijax.load_aircraft("ag600-class")
+view = amphijax.DesignView(["mass.cg_x_m"])
+fwd = str(jax.make_jaxpr(lambda a: simulate(a).liftoff_distance)(ac))
+grad = str(jax.make_jaxpr(jax.grad(lambda x: simulate(view.apply(ac, x)).liftoff_distance))(view.values(ac)))
+print("callbacks", fwd.count("pure_callback"), grad.count("pure_callback"), "after-call", errors.EQX_ON_ERROR)
+"""
+
+
+@pytest.mark.parametrize("env_mode", [None, "raise"])
+def test_no_process_wide_side_effects_at_import(env_mode):
+    """Importing amphijax sets no environment variable and leaves equinox's error mode alone;
+    inside amphijax's calls the checks are traced in "nan" mode (no host callbacks, so the
+    compiled programs are cacheable), and an EQX_ON_ERROR the user sets wins (amphijax.error_mode)."""
+    import os
+    import subprocess
+    import sys
+
+    env = {k: v for k, v in os.environ.items() if k != "EQX_ON_ERROR"}
+    if env_mode:
+        env["EQX_ON_ERROR"] = env_mode
+    out = subprocess.run([sys.executable, "-c", _ERROR_MODE_SCRIPT], env=env, capture_output=True, text=True,
+                         timeout=300)
+    assert out.returncode == 0, out.stderr[-2000:]
+    first, second = out.stdout.strip().splitlines()[-2:]
+    assert first == f"env {env_mode} after-import {env_mode or 'raise'}"
+    fwd, grad = (int(x) for x in second.split()[1:3])
+    assert second.endswith(f"after-call {env_mode or 'raise'}")
+    if env_mode is None:
+        assert fwd == grad == 0
+    else:
+        assert fwd > 0  # the user's own choice: equinox's raising checks, host callbacks and all
