@@ -10,9 +10,7 @@ pitching-moment budget by term, for each held elevator (:mod:`amphijax.trimtrack
 import math
 from pathlib import Path
 
-from ..trimtrack import MOMENT_BUDGET as BUDGET
 from ._common import checked, finite, int_at_least, out_directory, phase, print_json, setup_jax, written
-
 
 
 def add_parser(sub):
@@ -41,7 +39,7 @@ def cmd_trimtrack(args):
     from ..aircraft import load_aircraft
     from ..constants import G, RHO_AIR, RHO_WATER
     from ..hydro.planing import critical_trim_on_chart
-    from ..trimtrack import pitch_heave_modes, trim_track
+    from ..trimtrack import MOMENT_BUDGET, pitch_heave_modes, trim_track
 
     ac = load_aircraft(args.aircraft)
     weight = float(ac.mass.mass) * G
@@ -91,7 +89,7 @@ def cmd_trimtrack(args):
                  "pitch_heave_growth_rate_per_s": column(t, t["modes"].growth_rate),
                  "pitch_heave_period_s": column(t, t["modes"].period),
                  "critical_trim_deg": [None if math.isnan(c) else float(c) for c in t["critical"]]}
-        for key, _ in BUDGET:
+        for key, _ in MOMENT_BUDGET:
             entry[key + "_Nm"] = column(t, getattr(tr, key))
         summary["tracks"].append(entry)
     written = []
@@ -138,6 +136,8 @@ def _plot(path, summary, name):
     import matplotlib.pyplot as plt
     import numpy as np
 
+    from ..trimtrack import MOMENT_BUDGET
+
     v = np.asarray(summary["speed_mps"])
 
     def arr(values):
@@ -159,7 +159,7 @@ def _plot(path, summary, name):
         ax[1, 0].plot(v, arr(t["afterbody_wetted_length_over_beam"]), c + "--", lw=0.9,
                       label=f"afterbody wetted keel / beam ({lab})")
     t0 = summary["tracks"][0]
-    for j, (key, label) in enumerate(BUDGET):
+    for j, (key, label) in enumerate(MOMENT_BUDGET):
         ax[1, 1].plot(v, arr(t0[key + "_Nm"]) / 1e3, f"C{j}", label=label)
     ax[0, 0].set(xlabel="speed [m/s]", ylabel="trim [deg]", title="Trim track (free to trim, elevator held)")
     ax[0, 1].set(xlabel="speed [m/s]", ylabel="force / weight [-]", title="Resistance and thrust: the hump")
