@@ -207,14 +207,33 @@ def reference():
 
 
 def test_calm_sea_is_the_calm_takeoff(reference):
-    """``wave_spectrum = "none"`` is the calm code itself; a JONSWAP sea of Hs = 0 gives the calm
-    takeoff to round-off (1e-12 relative; the compiled program differs)."""
+    """``wave_spectrum = "none"`` is the calm code itself; a JONSWAP sea of Hs = 0 loads the hull
+    as calm water to round-off (every load within 1e-12 relative at rest, hump and planing states:
+    the sea's code computes the same numbers in another order, measured 4e-14) and gives the calm
+    takeoff to the solver's tolerance: the adaptive steps of the two compiled programs can decide
+    differently in the last bits (on an AVX-512 machine the liftoff distance differed by 2.6e-10
+    relative; 1e-12 elsewhere), so the bar is 1e-8, far below the 1e-3 a sea of 0.1 m moves it."""
+    import equinox as eqx
+    from amphijax.dynamics import forces
+    from amphijax.pilot import sample_cue_noise
+    from amphijax.solve import initial_state, rest_wave_table
     ac = reference
+    flat_ac = sea.with_sea(ac, "jonswap", 0.0, 6.0)
+    waves = sea.realise(sea.sea_key(None), "jonswap", 0.0, 6.0)
+    state, args = initial_state(flat_ac, rest_wave_table(ac), sample_cue_noise(None, ac.pilot, 90.0), waves)
+    calm_args = eqx.tree_at(lambda a: a.waves, args, None, is_leaf=lambda x: x is None)
+    load = jax.jit(forces)
+    for t, speed, rise, pitch in ((0.0, None, 0.0, None), (10.0, 20.0, 0.5, 0.1), (25.0, 45.0, 1.2, 0.07)):
+        s = state if speed is None else eqx.tree_at(
+            lambda s: (s.body.forward_speed, s.body.altitude, s.body.pitch), state,
+            (jnp.asarray(speed), state.body.altitude + rise, jnp.asarray(pitch)))
+        for a, b in zip(jax.tree.leaves(load(t, s, args)), jax.tree.leaves(load(t, s, calm_args))):
+            np.testing.assert_allclose(np.asarray(a), np.asarray(b), rtol=1e-12, atol=1e-9)
     calm = amphijax.simulate(ac)
-    flat = amphijax.simulate(sea.with_sea(ac, "jonswap", 0.0, 6.0))
+    flat = amphijax.simulate(flat_ac)
     assert int(flat.status) == int(calm.status) == amphijax.Status.LIFTED_OFF
     for name in ("liftoff_distance", "liftoff_time", "screen_distance", "liftoff_pitch"):
-        assert float(getattr(flat, name)) == pytest.approx(float(getattr(calm, name)), rel=1e-12, abs=1e-12)
+        assert float(getattr(flat, name)) == pytest.approx(float(getattr(calm, name)), rel=1e-8)
 
 
 def test_a_crest_over_a_low_bow_deck_ends_the_run_bow_immersed(reference):
