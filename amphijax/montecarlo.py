@@ -1,5 +1,6 @@
 """Monte-Carlo takeoffs: N runs with independent visual-cue noise, their statistics, and the
-gradient of the mean liftoff distance with respect to the design at fixed noise.
+gradients with respect to the design at fixed noise of the mean liftoff distance and (on request)
+of the smoothed probability of an unsafe takeoff (:mod:`amphijax.margins`).
 
 Sample *i* uses the key ``fold_in(key(seed), i)`` (:func:`amphijax.sweep.sample_keys`), so a
 sample's noise, and with :func:`amphijax.sweep.sweep`'s fixed-width blocks its result to the
@@ -31,6 +32,7 @@ import jax.numpy as jnp
 import numpy as np
 
 from .design import DesignView, moves_hull_at_rest
+from .margins import DEFAULT_WIDTH, unsafe_gradient_summary, unsafe_gradients
 from .options import Accuracy
 from .sensitivity import DEFAULT_DESIGN
 from .solve import rest_wave_table, simulate
@@ -192,7 +194,8 @@ def peak_statistics(result) -> dict:
 
 def run_montecarlo(aircraft, samples: int, dvarv: float, *, seed: int = 0, design=None, gradient_samples=None,
                    accuracy=None, lanes=None, chunk_size=None, devices=None, progress=None,
-                   accelerations=None) -> MonteCarloResult:
+                   accelerations=None, unsafe_gradient: bool = False,
+                   unsafe_width: float = DEFAULT_WIDTH) -> MonteCarloResult:
     """N noisy takeoffs (the forward sweep, :data:`amphijax.sweep.SWEEP_ACCURACY` by default, and
     :data:`amphijax.sweep.SEA_SWEEP_ACCURACY` in a sea: each sample its own realisation of it),
     their statistics and status fractions, and the CRN gradient of the mean liftoff distance
@@ -200,9 +203,14 @@ def run_montecarlo(aircraft, samples: int, dvarv: float, *, seed: int = 0, desig
     with its standard error over those samples. ``accelerations``: also the peak normal load
     factors at the CG and the pilot's seat (:data:`amphijax.sweep.PEAKS`; their statistics in
     ``summary["peak_normal_load_factor"]``); None: in a sea only (they cost a force evaluation
-    every 0.02 s)."""
+    every 0.02 s). ``unsafe_gradient``: also the CRN gradient of the smoothed probability of an
+    unsafe takeoff (:func:`amphijax.margins.unsafe_gradients`, logistic width ``unsafe_width``)
+    over the same gradient samples, in ``summary["unsafe_gradient"]`` (its per-sample margins and
+    gradients in ``extra["unsafe"]``)."""
     if samples < 1:
         raise ValueError(f"samples must be >= 1, got {samples}")
+    if unsafe_width <= 0:
+        raise ValueError(f"unsafe_width must be > 0, got {unsafe_width}")
     ac = with_dvarv(aircraft, dvarv)
     keys = sample_keys(seed, samples)
     opts = accuracy or (SWEEP_ACCURACY if aircraft.run.wave_spectrum == "none" else SEA_SWEEP_ACCURACY)
@@ -241,6 +249,12 @@ def run_montecarlo(aircraft, samples: int, dvarv: float, *, seed: int = 0, desig
             "status_fractions": {label: float(np.mean(st == i)) for i, label in enumerate(LABELS)},
         }
         out.gradients, out.gradient_status = g, st
+        if unsafe_gradient:
+            u = unsafe_gradients(ac, keys[:m], view, width=unsafe_width, devices=devices, progress=progress)
+            summary["unsafe_gradient"] = unsafe_gradient_summary(u, unsafe_width)
+            out.extra["unsafe"] = u
+    elif unsafe_gradient:
+        raise ValueError("unsafe_gradient needs gradient samples (gradient_samples > 0)")
     return out
 
 

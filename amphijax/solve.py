@@ -40,6 +40,7 @@ PORPOISING_AMPLITUDE = np.radians(1.0)  # |θ − 2 lag₁θ + lag₂θ| on the 
 CLIMB_TIME = 30.0  # the screen must be reached within this time after liftoff [s]
 DT0 = 0.02  # first trial step of the adaptive solves [s]
 SUPPORT_LENGTH = 1.0  # [m] per unit of the wing's support margin in the sea's liftoff event (:func:`_liftoff`)
+TOUCHDOWN_DEPTH = 0.05  # the hull's lowest point this far under the (local) surface in the climb is a touchdown [m]
 
 
 class TakeoffResult(eqx.Module):
@@ -144,16 +145,36 @@ def _touchdown(t, y, args, **kwargs):
     m, b = args.aircraft.mass, _body(y)
     low = lowest_point_height(args.aircraft.hull, m.cg_x, m.cg_z, b.altitude, b.pitch, args.points,
                               water=sea_under_hull(t, b, args))
-    return (low < -0.05) | (jnp.abs(b.pitch) > PITCH_LIMIT) | ~jnp.all(jnp.isfinite(y))
+    return (low < -TOUCHDOWN_DEPTH) | (jnp.abs(b.pitch) > PITCH_LIMIT) | ~jnp.all(jnp.isfinite(y))
+
+
+def _climb_failure(t, y, args, **kwargs):
+    """The climb's event without the touchdown (the margins' solve, :func:`simulate_with_history`)."""
+    return (jnp.abs(_body(y).pitch) > PITCH_LIMIT) | ~jnp.all(jnp.isfinite(y))
+
+
+def record_margins(t, y, args) -> dict:
+    """What the safety margins (:mod:`amphijax.margins`) are read from at time ``t`` [s]: the
+    porpoising monitor's |θ − 2 lag₁ + lag₂| (``oscillation``) and the pitch [rad], the hull's
+    lowest keel point above the local surface (``clearance``, as the climb's touchdown judges it)
+    and the bow's deck edge above it (``bow_clearance``, NaN when the file gives no deck) [m]."""
+    s = unpack(y)
+    b, ac = s.body, args.aircraft
+    low = lowest_point_height(ac.hull, ac.mass.cg_x, ac.mass.cg_z, b.altitude, b.pitch, args.points,
+                              water=sea_under_hull(t, b, args))
+    bow = bow_deck_height(t, b, args) if ac.hull.bow_deck_z is not None else jnp.full_like(low, jnp.nan)
+    return {"oscillation": jnp.abs(pitch_oscillation(s.monitors, b.pitch)), "pitch": b.pitch, "clearance": low,
+            "bow_clearance": bow}
 
 
 def _event_tolerance(dtype):
     return 1e-10 if np.finfo(dtype).eps < 1e-12 else 1e-4
 
 
-def _events(dtype, bow: bool = False):
+def _events(dtype, bow: bool = False, margins: bool = False):
     """The water-run and climb events (with ``bow`` the bow's immersion too, the water run's
-    fourth event), their crossing refined by a root find converged to 1e-10
+    fourth event; with ``margins`` only liftoff and divergence on the water, the screen and the
+    pitch limit in the climb), their crossing refined by a root find converged to 1e-10
     in float64 (Levenberg-Marquardt) and to 1e-4 in float32 (Newton).
 
     Why these choices, all measured on noisy takeoffs: in float64 Newton (optimistix) failed to
@@ -172,6 +193,9 @@ def _events(dtype, bow: bool = False):
         root = optx.LevenbergMarquardt(rtol=tol, atol=tol)
     else:
         root = optx.Newton(rtol=tol, atol=tol)
+    if margins:
+        return (dfx.Event((_liftoff, _water_failure), root_finder=root, direction=(True, None)),
+                dfx.Event((_screen, _climb_failure), root_finder=root, direction=(True, None)))
     if bow:
         water = dfx.Event((_liftoff, _water_failure, _porpoising, _bow_immersed), root_finder=root,
                           direction=(True, None, None, None))
@@ -257,7 +281,8 @@ def _records(ts, ys, liftoff_times, args, y_safe, with_forces: bool | str) -> di
     evaluated at ``y_safe`` and returned as +inf, so no NaN reaches a gradient.
     """
     ok = jnp.isfinite(ts)
-    fn = record_accelerations if with_forces == "accelerations" else record if with_forces else record_state
+    fn = {"accelerations": record_accelerations, "margins": record_margins}.get(
+        with_forces, record if with_forces else record_state)
 
     def one(t, y, t_lof, reached):
         y = jnp.where(reached, y, y_safe)
@@ -322,14 +347,19 @@ class History(eqx.Module):
 @scoped
 def simulate_with_history(aircraft, *, key=None, table=None, accuracy: Accuracy = Accuracy(),
                           differentiation: Differentiation = Differentiation(), history_dt: float = 0.0,
-                          history_forces: bool | str = True) -> tuple[TakeoffResult, History | None]:
+                          history_forces: bool | str = True, margins: bool = False
+                          ) -> tuple[TakeoffResult, History | None]:
     """One takeoff and, with ``history_dt`` > 0 [s], its histories, differentiable like the result.
 
     See :func:`simulate` for the other arguments. ``history_forces``: record the loads, load
     factors and commands with the state (:func:`amphijax.history.record`); False records the
     state alone (:func:`amphijax.history.record_state`), cheaper inside a gradient;
     ``"accelerations"`` the normal load factors at the CG and the seat alone
-    (:func:`amphijax.history.record_accelerations`, for the peaks of a sweep).
+    (:func:`amphijax.history.record_accelerations`, for the peaks of a sweep); ``"margins"``
+    what the safety margins are read from (:func:`record_margins`). ``margins``: porpoising, the
+    bow's immersion and the climb's touchdown do not end the run (their thresholds are judged
+    afterwards from the histories, :mod:`amphijax.margins`, so that how far a run came from each
+    is a continuous function of the design); the status then reports none of them.
 
     Returns:
         (result, :class:`History` or None).
@@ -346,7 +376,7 @@ def simulate_with_history(aircraft, *, key=None, table=None, accuracy: Accuracy 
     state0, args = initial_state(ac, table, noise, waves)
     y0 = pack(state0)
     bow = ac.hull.bow_deck_z is not None
-    water_event, air_event = _events(y0.dtype, bow)
+    water_event, air_event = _events(y0.dtype, bow, margins)
     term = dfx.ODETerm(vector_field)
     solver = dfx.Tsit5()
     ctrl = _controller(accuracy, noise, key is not None)
@@ -365,8 +395,9 @@ def simulate_with_history(aircraft, *, key=None, table=None, accuracy: Accuracy 
     t_lof = t1s[-1]
     lifted = dfx.is_event(s1.result) & s1.event_mask[0]
     failed = dfx.is_event(s1.result) & s1.event_mask[1]
-    porpoising = dfx.is_event(s1.result) & s1.event_mask[2] & ~s1.event_mask[1]
-    bow_under = (dfx.is_event(s1.result) & s1.event_mask[3] & ~s1.event_mask[1]) if bow else jnp.asarray(False)
+    no = jnp.asarray(False)
+    porpoising = no if margins else dfx.is_event(s1.result) & s1.event_mask[2] & ~s1.event_mask[1]
+    bow_under = (dfx.is_event(s1.result) & s1.event_mask[3] & ~s1.event_mask[1]) if bow and not margins else no
     # the solver's or the event root finder's step limit: never reported as a plain 'no liftoff';
     # nor a root find that ended off the crossing
     tol = 100 * _event_tolerance(y0.dtype)
@@ -389,8 +420,8 @@ def simulate_with_history(aircraft, *, key=None, table=None, accuracy: Accuracy 
     step_limit = step_limit | (lifted & (_step_limit(s2.result) | screen_off))
     finite = jnp.all(jnp.isfinite(y_lof)) & (~lifted | jnp.all(jnp.isfinite(y_scr)))
     # the climb's touchdown event by the hull's height (not by the pitch limit): a bounce
-    bounced = (dfx.is_event(s2.result) & s2.event_mask[1] & ~screened
-               & (jnp.abs(_body(y_scr).pitch) <= PITCH_LIMIT) & jnp.all(jnp.isfinite(y_scr)))
+    bounced = no if margins else (dfx.is_event(s2.result) & s2.event_mask[1] & ~screened
+                                  & (jnp.abs(_body(y_scr).pitch) <= PITCH_LIMIT) & jnp.all(jnp.isfinite(y_scr)))
     status = jnp.select(
         [~finite | (failed & ~jnp.all(jnp.isfinite(y_lof))), failed, bow_under, porpoising, step_limit, ~lifted,
          bounced, ~screened],

@@ -222,7 +222,7 @@ def test_cli_montecarlo_json_and_files(tmp_path, capsys):
     out = tmp_path / "mc"
     args = _parser().parse_args(["montecarlo", "--samples", "12", "--dvarv", str(DVARV), "--seed", "3", "--json",
                                  "--out", str(out), "--gradient-samples", "4",
-                                 "--design", "mass.cg_x_m,pilot.pitch_gain"])
+                                 "--design", "mass.cg_x_m,pilot.pitch_gain", "--unsafe-gradient"])
     assert cmd_montecarlo(args) == 0
     s = json.loads(capsys.readouterr().out.strip().splitlines()[-1])
     assert s["samples"] == 12 and s["dvarv"] == DVARV and s["sea"] is None
@@ -232,6 +232,13 @@ def test_cli_montecarlo_json_and_files(tmp_path, capsys):
         assert st["p5"] <= st["p50"] <= st["p95"] and st["std"] > 0
     g = s["gradient"]["parameters"]
     assert set(g) == {"mass.cg_x_m", "pilot.pitch_gain"} and all(np.isfinite(v["gradient"]) for v in g.values())
+    # the smoothed probability of an unsafe takeoff (amphijax.margins) over the same 4 samples: on
+    # calm water with this pilot all lift off, so no margin is positive and σ(g/w) is small
+    u = s["unsafe_gradient"]
+    assert u["samples"] == u["used"] == 4 and u["width"] == 0.1 and set(u["parameters"]) == set(g)
+    assert s["gradient"]["status_fractions"]["lifted off"] == 1.0 and u["positive_margin_share"] == 0.0
+    assert 0.0 < u["smoothed_probability"] < 0.5
+    assert all(np.isfinite(v["gradient"]) and np.isfinite(v["standard_error"]) for v in u["parameters"].values())
     assert (out / "montecarlo.png").stat().st_size > 10_000
     saved = json.loads((out / "montecarlo.json").read_text())
     assert saved["indicators"] == s["indicators"]

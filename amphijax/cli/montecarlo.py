@@ -33,6 +33,7 @@ _dvarv = checked("--dvarv", float, lambda x: math.isfinite(x) and 0.0 <= x <= 1.
 _rtol = checked("--rtol", float, lambda x: math.isfinite(x) and 1e-12 <= x <= 1e-2, "lie in [1e-12, 1e-2]")
 _seed = checked("--seed", int, lambda x: 0 <= x < 2**32, "lie in [0, 2**32)", what="a whole number")
 _probability = checked("--unsafe-probability", float, lambda x: 0.0 < x < 1.0, "lie in (0, 1)")
+_width = checked("--unsafe-width", float, lambda x: math.isfinite(x) and 0.0 < x <= 10.0, "lie in (0, 10]")
 
 
 def _heights(text):
@@ -67,6 +68,12 @@ def add_parser(subparsers):
                    help="samples for the gradient of the mean liftoff distance (default min(N, 32); 0: none)")
     m.add_argument("--design", default=None,
                    help="comma-separated design parameters for the gradient (default: the sensitivity set)")
+    m.add_argument("--unsafe-gradient", action="store_true",
+                   help="also the CRN gradient of the smoothed probability of an unsafe takeoff (porpoising, the "
+                        "bow under, a bounce; amphijax.margins) over the gradient samples")
+    m.add_argument("--unsafe-width", type=_width, default=None,
+                   help="width of the logistic smoothing of the safety margin (default 0.1: 0.1° of the porpoising "
+                        "monitor or 5 mm of clearance)")
     m.add_argument("--rtol", type=_rtol, default=None,
                    help="adaptive solve at this relative tolerance (default: amphijax.sweep.SWEEP_ACCURACY, "
                         "constant steps at the noise knots on the water, 1e-3 in the climb)")
@@ -122,6 +129,7 @@ def cmd_montecarlo(args):
 
     from ..aircraft import load_aircraft
     from ..design import parameter
+    from ..margins import DEFAULT_WIDTH
     from ..montecarlo import DVARV_PER_METRE, INDICATORS, histogram_figure, run_montecarlo, sea_state_dvarv
     from ..options import Accuracy
     from ..sweep import PEAKS, SEA_SWEEP_ACCURACY
@@ -141,6 +149,10 @@ def cmd_montecarlo(args):
         return _sea_state_sweep(ac, args)
     if args.unsafe_probability is not None:
         return fail("--unsafe-probability goes with --hs-sweep")
+    if args.unsafe_width is not None and not args.unsafe_gradient:
+        return fail("--unsafe-width goes with --unsafe-gradient")
+    if args.unsafe_gradient and args.gradient_samples == 0:
+        return fail("--unsafe-gradient needs gradient samples: --gradient-samples at least 1 (default min(N, 32))")
     if args.dvarv is None and args.sea_state is None and args.hs is None:
         return fail("give the cue noise or the sea: --dvarv, --sea-state or --hs")
     if args.dvarv is not None and args.sea_state is not None:
@@ -159,7 +171,8 @@ def cmd_montecarlo(args):
         max_steps=Accuracy().max_steps if ac.run.wave_spectrum == "none" else SEA_SWEEP_ACCURACY.max_steps)
     res = run_montecarlo(ac, args.samples, dvarv, seed=args.seed, design=design,
                          gradient_samples=args.gradient_samples, accuracy=accuracy, lanes=args.lanes,
-                         progress=None if sys.stderr.isatty() else False)
+                         progress=None if sys.stderr.isatty() else False, unsafe_gradient=args.unsafe_gradient,
+                         unsafe_width=DEFAULT_WIDTH if args.unsafe_width is None else args.unsafe_width)
     lead = jax.process_index() == 0  # in a multi-process run every process has the whole result
     summary = res.summary
     summary["sea"] = sea_summary(ac)
@@ -206,6 +219,14 @@ def cmd_montecarlo(args):
         print(f"  {'parameter':28s} {'value':>10s} {'gradient':>13s} {'std error':>11s}  unit")
         for n, p in g["parameters"].items():
             print(f"  {n:28s} {p['value']:10.4g} {p['gradient']:13.6g} {p['standard_error']:11.3g}  m/{p['unit']}")
+    u = summary.get("unsafe_gradient")
+    if u:
+        print(f"\nd(smoothed P(unsafe))/d(design), common random numbers, {u['used']} of {u['samples']} samples "
+              f"(logistic width {u['width']:g}): smoothed P {u['smoothed_probability']:.3g}, positive margins "
+              f"{u['positive_margin_share']:.1%}")
+        print(f"  {'parameter':28s} {'value':>10s} {'gradient':>13s} {'std error':>11s}  unit")
+        for n, p in u["parameters"].items():
+            print(f"  {n:28s} {p['value']:10.4g} {p['gradient']:13.6g} {p['standard_error']:11.3g}  1/{p['unit']}")
     if args.out and lead:
         print(f"wrote {Path(args.out) / 'montecarlo.png'}, samples.csv and montecarlo.json")
     return 0 if ok_fraction > 0 else 1
@@ -222,11 +243,14 @@ def _sea_state_sweep(ac, args):
 
     for flag, given, why in (("--hs", args.hs, "--hs-sweep gives the heights"),
                              ("--sea-state", args.sea_state, "--hs-sweep gives the heights"),
-                             ("--design", args.design, "no gradient is computed")):
+                             ("--design", args.design, "no gradient is computed"),
+                             ("--unsafe-width", args.unsafe_width, "no gradient is computed")):
         if given is not None:
             return fail(f"{flag} does not go with --hs-sweep ({why})")
     if args.gradient_samples:
         return fail("--gradient-samples does not go with --hs-sweep (no gradient is computed)")
+    if args.unsafe_gradient:
+        return fail("--unsafe-gradient does not go with --hs-sweep (no gradient is computed)")
     if args.gamma is not None and (args.spectrum or "jonswap") != "jonswap":
         return fail(f"--gamma is the JONSWAP peak enhancement; it does not go with --spectrum {args.spectrum}")
     probability = DEFAULT_PROBABILITY if args.unsafe_probability is None else args.unsafe_probability

@@ -211,8 +211,9 @@ plt.show()
 # %%
 from amphijax.sea_limit import limit_text, sea_state_sweep, share_interval
 
-HS = (0.0, 0.5) if SMOKE else (0.0, 0.25, 0.5, 0.75, 1.0, 1.5)
-NW = 4 if SMOKE else 128
+# full mode: 1,000 samples at each height (about an hour on 2 cores)
+HS = (0.0, 0.5) if SMOKE else (0.0, 0.25, 0.5, 0.75)
+NW = 4 if SMOKE else 1000
 sweep_hs = sea_state_sweep(ac, HS, NW, seed=20, progress=False)
 in_waves = dict(zip(HS, sweep_hs.studies))
 for hs, point in zip(HS, sweep_hs.summary["points"]):
@@ -246,5 +247,44 @@ ax2.set_ylabel("share of takeoffs [%]")
 ax2.set_title("Outcome against Hs (Wilson 95 %)")
 ax2.grid(alpha=0.3)
 ax2.legend(fontsize=8)
+fig.tight_layout()
+plt.show()
+
+# %% [markdown]
+# ## Which way is safer? The gradient of the smoothed probability of an unsafe takeoff
+#
+# A status is a step function of the design, so the unsafe share of N samples has no useful
+# derivative. `amphijax.margins` gives each run a margin g, how far it came from the thresholds
+# that make it unsafe (the porpoising monitor's 1°, the bow's deck edge under the surface, the hull
+# back 5 cm under it in the climb), positive beyond one, from the same takeoff solved with those
+# events not ending it. The mean of σ(g/w) (logistic, width w = 0.1) over fixed keys is a smoothed
+# probability of an unsafe takeoff; its gradient comes sample by sample (forward mode). Hs 0.5 m,
+# with respect to the CG. The command line: `amphijax montecarlo --samples N --hs 0.5
+# --unsafe-gradient --design mass.cg_x_m`.
+
+# %%
+from amphijax import Accuracy
+from amphijax.design import DesignView
+from amphijax.margins import MARGIN_ACCURACY, unsafe_gradient_summary, unsafe_gradients
+from amphijax.montecarlo import with_dvarv
+from amphijax.sea import with_sea
+from amphijax.sweep import sample_keys
+
+hs = 0.5
+sea_ac = with_dvarv(with_sea(ac, "jonswap", hs, 5.0 * np.sqrt(hs)), 0.02 * hs)
+# smoke mode: the two samples and tolerances of tests/test_margins.py (one compiled program for both)
+keys = sample_keys(20, 6)[np.array([0, 4])] if SMOKE else sample_keys(20, 64)
+u = unsafe_gradients(sea_ac, keys, DesignView(["mass.cg_x_m"]), lanes=2 if SMOKE else 4,
+                     accuracy=Accuracy(rtol=1e-9, atol=1e-11, max_steps=16384) if SMOKE else MARGIN_ACCURACY)
+us = unsafe_gradient_summary(u, 0.1)
+q = us["parameters"]["mass.cg_x_m"]
+print(f"smoothed P(unsafe) {us['smoothed_probability']:.3f} over {us['used']} samples (positive margins "
+      f"{us['positive_margin_share']:.1%}); d/d(CG x) = {q['gradient']:.3g} ± {q['standard_error']:.2g} per m")
+fig, ax = plt.subplots(figsize=(7, 3))
+ax.hist(u["margin"][np.isfinite(u["margin"])], bins=20 if not SMOKE else 4)
+ax.axvline(0, color="k", lw=0.8)
+ax.set_xlabel("margin g (> 0: unsafe)")
+ax.set_ylabel("samples")
+ax.set_title(f"Safety margins at Hs {hs} m (N = {us['used']})")
 fig.tight_layout()
 plt.show()
