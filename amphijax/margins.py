@@ -6,32 +6,41 @@ the local surface, the hull back more than :data:`amphijax.solve.TOUCHDOWN_DEPTH
 climb (a bounce), the pitch limit (divergence, no screen height). The status says which; but it is
 a step function of the design, so the unsafe share of N samples has no useful derivative.
 
-The *margin* g of a run says how far it came from its thresholds, positive beyond one: the
-largest over the run of
+The *margin* g of a run says how far it came from its thresholds, positive once one is crossed:
+the largest over the run of
 
 * porpoising: max |θ − 2 lag₁θ + lag₂θ| on the water / PORPOISING_AMPLITUDE − 1;
 * the bow: −(lowest clearance of the deck edge on the water) / :data:`MARGIN_LENGTH`;
 * a bounce: −(lowest clearance of the hull in the climb) / MARGIN_LENGTH − 1;
 
-read every :data:`amphijax.sweep.PEAK_DT` (each extremum refined between the rows, :func:`peak`)
-from the same takeoff solved with those three events not ending it
-(:func:`amphijax.solve.simulate_with_history` with ``margins=True``). Up to the first crossing the two solves
-are the same trajectory, so g > 0 exactly where the status run is unsafe for one of these reasons,
-to the 0.02 s at which the histories are read (tested). A run that ends without a margin (no liftoff
-by the end time, diverged, no screen height) is unsafe with g at least 1 and no derivative of that
-part; a run the solver did not resolve (step limit,
-non-finite) has g = NaN and is left out, as :mod:`amphijax.sea_limit` leaves it out.
+read every :data:`amphijax.sweep.PEAK_DT` and at the water run's end (each extremum refined
+between the rows, :func:`peak`) from the same takeoff solved with those three events not ending
+it (:func:`amphijax.solve.simulate_with_history` with ``margins=True``). Up to the first crossing
+the two solves are the same trajectory, so at equal tolerances g > 0 where the status run is
+unsafe for one of these reasons, up to crossings shorter than the rows' 0.02 s or than the
+status run's steps (its events are judged at its step ends; the rows may catch a crossing
+between them; tests/test_margins.py compares them sample by sample). A run that ends unsafe
+without a margin (no liftoff by the end time, diverged, no screen height) gets g at least
+:data:`NO_MARGIN` and no derivative of that part; a run the solver did not resolve
+(:data:`amphijax.status.UNRESOLVED`) g = NaN, left out as :mod:`amphijax.sea_limit` leaves it out.
 
 The smoothed indicator σ(g/w) (the logistic function, width w, :data:`DEFAULT_WIDTH`) is a
-continuous function of the design; its mean over fixed sample keys (common random numbers) is a
-smoothed probability of an unsafe takeoff, differentiated sample by sample in forward mode
-(:func:`unsafe_gradients`). As w → 0 it tends to the unsafe share (of these reasons); the bias is
-of order w times the density of the margins at 0, the variance grows as 1/w: w is the user's
-choice of that trade. Why a logistic: the plain indicator's pathwise derivative is zero almost
-everywhere, so common random numbers need a smooth stand-in, and the logistic is smooth, bounded
-and exactly 1/2 at the threshold. Each part is scaled by its own threshold: the monitor's 1°, and for both clearances
-the touchdown depth, 0.05 m (:data:`MARGIN_LENGTH`; the bow's threshold, the surface itself, has
-no scale of its own): with w = 0.1 a margin is smoothed over 0.1° of oscillation or 5 mm of
+continuous function of the design wherever the run's course is; its mean over fixed sample keys
+(common random numbers) is a smoothed probability of an unsafe takeoff, differentiated sample
+by sample in forward mode (:func:`unsafe_gradients`). As w → 0 it tends to the unsafe share (of
+these reasons); since the logistic is symmetric about its midpoint the bias is of second order,
+about −(π²/6) w² p′(0) for a density p of the margins, while the gradient's variance grows as
+1/w: w is the user's choice of that trade. Why a logistic: the plain indicator's pathwise
+derivative is zero almost everywhere, so common random numbers need a smooth stand-in, and the
+logistic is smooth, bounded and 1/2 at the threshold. What no smoothing of g mends: a run whose
+course jumps with the design (it switches between lifting off and not, or in or out of the
+unresolved set; a grazing liftoff crossing moves to another crest) jumps in σ too, and a
+pathwise gradient does not see jumps; the summary gives the margins' solve's statuses so that a
+user sees when they are near.
+
+Each part is scaled by its own threshold: the monitor's 1°, and for both clearances the
+touchdown depth, 0.05 m (:data:`MARGIN_LENGTH`; the bow's threshold, the surface itself, has no
+scale of its own): with w = 0.1 a margin is smoothed over 0.1° of oscillation or 5 mm of
 clearance. Measured on the reference at Hs 0.5 m (6 samples): the three bounces went 5-24 mm
 past the touchdown depth and the three runs that stayed clear ended 12-66 mm short of it
 (margins 0.09 to 0.48 and −0.25 to −1.3), so that a width of 1 would smooth across every sample
@@ -63,7 +72,7 @@ import numpy as np
 from .design import DesignView, moves_hull_at_rest
 from .options import Accuracy
 from .solve import PORPOISING_AMPLITUDE, TOUCHDOWN_DEPTH, rest_wave_table, simulate_with_history
-from .status import Status
+from .status import LABELS, UNRESOLVED, Status
 from .sweep import PEAK_DT, map_blocks
 from .error_mode import scoped
 
@@ -71,7 +80,9 @@ from .error_mode import scoped
 MARGIN_LENGTH = TOUCHDOWN_DEPTH
 #: Default width of the logistic smoothing of the margin [-] (module docstring).
 DEFAULT_WIDTH = 0.1
-#: Accuracy of the margins' solves (simulate's default tolerances, a longer step limit for a sea).
+#: Accuracy of the margins' solves: simulate's default tolerances (the liftoff-distance gradient's
+#: 1e-8 costs about twice the steps in a sea, and the heavy tails of bounce derivatives, module
+#: docstring, dominate its error), a longer step limit for a sea.
 MARGIN_ACCURACY = Accuracy(rtol=1e-7, atol=1e-9, max_steps=16384)
 #: Margin given to a run that ended unsafe without one (no liftoff, diverged, no screen height).
 NO_MARGIN = 1.0
@@ -88,7 +99,8 @@ def peak(x, valid):
     design moves it; the largest sample then carries the grid's motion into its derivative (the
     history's slope there times the liftoff time's derivative: measured on a bounce at Hs 0.5 m, a
     derivative 2.6 times the central differences'). The parabola's vertex moves with the history,
-    not with the grid, to the third order in the 0.02 s spacing."""
+    not with the grid, to the third order in the 0.02 s spacing (so when the largest row passes to
+    its neighbour, the two parabolas' vertices differ by that order only)."""
     n = x.shape[0]
     i = jnp.argmax(jnp.where(valid, x, -jnp.inf))
     im, ip = jnp.maximum(i - 1, 0), jnp.minimum(i + 1, n - 1)
@@ -104,19 +116,20 @@ def margins_of(result, history) -> dict:
     """The margins of a run solved with ``margins=True`` (``history`` of
     :func:`amphijax.solve.record_margins` rows): each part of :data:`PARTS` and ``unsafe``, the
     largest, with :data:`NO_MARGIN` for a run that ended unsafe without one and NaN for one the
-    solver did not resolve (module docstring). Dimensionless; positive beyond a threshold."""
+    solver did not resolve (module docstring). Dimensionless; positive once a threshold is
+    crossed. The history's rows: the water run's every :data:`amphijax.sweep.PEAK_DT` and its
+    last state (the last row), then the climb's."""
     t, rec = history.time, history.records
     on_water = jnp.isfinite(t) & (t <= result.water_end_time)
     in_climb = jnp.isfinite(t) & (t > result.water_end_time)
-    largest = peak
-    porpoising = largest(rec["oscillation"], on_water) / PORPOISING_AMPLITUDE - 1.0
-    bow = largest(-rec["bow_clearance"], on_water & jnp.isfinite(rec["bow_clearance"])) / MARGIN_LENGTH
-    bounce = largest(-rec["clearance"], in_climb) / MARGIN_LENGTH - 1.0
+    porpoising = peak(rec["oscillation"], on_water) / PORPOISING_AMPLITUDE - 1.0
+    bow = peak(-rec["bow_clearance"], on_water & jnp.isfinite(rec["bow_clearance"])) / MARGIN_LENGTH
+    bounce = peak(-rec["clearance"], in_climb) / MARGIN_LENGTH - 1.0
     g = jnp.maximum(jnp.maximum(porpoising, bow), bounce)
     status = result.status
-    ended = (status == Status.NO_LIFTOFF) | (status == Status.DIVERGED) | (status == Status.NO_SCREEN)
+    unresolved = jnp.isin(status, jnp.asarray([int(u) for u in UNRESOLVED]))
+    ended = ~unresolved & (status != Status.LIFTED_OFF)  # any other end is unsafe whatever its margin
     g = jnp.where(ended, jnp.maximum(g, NO_MARGIN), g)
-    unresolved = (status == Status.STEP_LIMIT) | (status == Status.NON_FINITE)
     g = jnp.where(unresolved, jnp.nan, g)
     return {"porpoising": porpoising, "bow": bow, "bounce": bounce, "unsafe": g}
 
@@ -132,8 +145,8 @@ def takeoff_margins(aircraft, *, key=None, table=None, accuracy: Accuracy = MARG
 
 def smoothed_unsafe(margin, width: float = DEFAULT_WIDTH):
     """σ(g/w): the smoothed indicator of an unsafe run of margin g (NaN stays NaN)."""
-    if not width > 0:
-        raise ValueError(f"the smoothing width must be > 0, got {width}")
+    if not (math.isfinite(width) and width > 0):
+        raise ValueError(f"the smoothing width must be finite and > 0, got {width}")
     return jax.nn.sigmoid(margin / width)
 
 
@@ -177,7 +190,7 @@ def unsafe_gradients(aircraft, keys, design, *, width: float = DEFAULT_WIDTH, ac
     (the aircraft's ``[run]`` sea, its own realisation, and the pilot's cue noise). Returns a dict:
     ``smoothed`` [M] (σ(g/w)), ``margin`` [M] and ``margin_<part>`` [M] (:func:`margins_of`),
     ``status`` [M] (of the margins' solve), ``gradient`` [M, k] (per file unit), ``view``, ``values``
-    (the design's values [k]), ``info`` (timing, lanes). Forward mode through the solve (one
+    (the design's values [k]), ``info`` (timing, lanes, tolerances). Forward mode through the solve (one
     tangent per parameter, carried by every lane), hence the narrow default ``lanes``.
     """
     smoothed_unsafe(0.0, width)  # checks the width before any tracing
@@ -195,6 +208,7 @@ def unsafe_gradients(aircraft, keys, design, *, width: float = DEFAULT_WIDTH, ac
                               desc="unsafe gradient")
     out = {k: np.asarray(v) for k, v in arrays.items()}
     out["status"] = out["status"].astype(np.int64)
+    info.update(rtol=accuracy.rtol, atol=accuracy.atol)
     out.update(view=view, values=v0, info=info)
     return out
 
@@ -203,17 +217,22 @@ def unsafe_gradient_summary(g: dict, width: float) -> dict:
     """The JSON-able summary of :func:`unsafe_gradients`' output: the smoothed probability, the
     share of positive margins, and per parameter the mean gradient with its standard error over
     the resolved samples (NaN where fewer than two)."""
-    ok = np.isfinite(g["margin"])
+    resolved = np.isfinite(g["margin"])
+    ok = resolved & np.all(np.isfinite(g["gradient"]), axis=1)
     n = int(ok.sum())
     grad = g["gradient"][ok]
     mean = grad.mean(axis=0) if n else np.full(len(g["view"].names), np.nan)
     se = grad.std(axis=0, ddof=1) / math.sqrt(n) if n > 1 else np.full(len(g["view"].names), np.nan)
+    st = g["status"]
     return {
         "quantity": "smoothed probability of an unsafe takeoff: mean of the logistic of the run's margin over "
                     "the samples the solver resolved (amphijax.margins)",
         "width": float(width), "samples": int(g["margin"].size), "used": n,
+        "dropped_non_finite_gradient": int((resolved & ~ok).sum()),
+        "rtol": g["info"].get("rtol"), "atol": g["info"].get("atol"),
         "smoothed_probability": float(np.mean(g["smoothed"][ok])) if n else float("nan"),
         "positive_margin_share": float(np.mean(g["margin"][ok] > 0)) if n else float("nan"),
+        "margin_solve_status_fractions": {label: float(np.mean(st == i)) for i, label in enumerate(LABELS)},
         "seconds": g["info"]["seconds"],
         "parameters": {name: {"value": float(g["values"][j]), "unit": g["view"].units[j], "gradient": float(mean[j]),
                               "standard_error": float(se[j])} for j, name in enumerate(g["view"].names)},

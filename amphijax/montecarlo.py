@@ -209,8 +209,12 @@ def run_montecarlo(aircraft, samples: int, dvarv: float, *, seed: int = 0, desig
     gradients in ``extra["unsafe"]``)."""
     if samples < 1:
         raise ValueError(f"samples must be >= 1, got {samples}")
-    if unsafe_width <= 0:
-        raise ValueError(f"unsafe_width must be > 0, got {unsafe_width}")
+    m = min(samples, GRADIENT_SAMPLES) if gradient_samples is None else min(int(gradient_samples), samples)
+    if unsafe_gradient:  # checked before any takeoff runs
+        if m < 1:
+            raise ValueError("unsafe_gradient needs gradient samples (gradient_samples > 0)")
+        if not (math.isfinite(unsafe_width) and unsafe_width > 0):
+            raise ValueError(f"unsafe_width must be finite and > 0, got {unsafe_width}")
     ac = with_dvarv(aircraft, dvarv)
     keys = sample_keys(seed, samples)
     opts = accuracy or (SWEEP_ACCURACY if aircraft.run.wave_spectrum == "none" else SEA_SWEEP_ACCURACY)
@@ -230,7 +234,6 @@ def run_montecarlo(aircraft, samples: int, dvarv: float, *, seed: int = 0, desig
     if accelerations:
         summary["peak_normal_load_factor"] = peak_statistics(res)
     out = MonteCarloResult(summary=summary, samples=res)
-    m = min(samples, GRADIENT_SAMPLES) if gradient_samples is None else min(int(gradient_samples), samples)
     if m > 0:
         names = tuple(design) if design else DEFAULT_DESIGN
         d, st, g, view, v0, info = distance_gradients(ac, keys[:m], names, devices=devices, progress=progress)
@@ -253,8 +256,6 @@ def run_montecarlo(aircraft, samples: int, dvarv: float, *, seed: int = 0, desig
             u = unsafe_gradients(ac, keys[:m], view, width=unsafe_width, devices=devices, progress=progress)
             summary["unsafe_gradient"] = unsafe_gradient_summary(u, unsafe_width)
             out.extra["unsafe"] = u
-    elif unsafe_gradient:
-        raise ValueError("unsafe_gradient needs gradient samples (gradient_samples > 0)")
     return out
 
 

@@ -32,10 +32,7 @@ import numpy as np
 
 from .montecarlo import DVARV_PER_METRE, run_montecarlo
 from .sea import PM_PERIOD_PER_ROOT_HS, with_sea
-from .status import Status
-
-#: Statuses that are not counted as unsafe or safe: the solver stopped, the aircraft did not decide.
-UNRESOLVED = (Status.STEP_LIMIT, Status.NON_FINITE)
+from .status import UNRESOLVED, Status
 #: The default probability of an unsafe takeoff that defines the limiting sea state [-].
 DEFAULT_PROBABILITY = 0.1
 

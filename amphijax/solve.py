@@ -155,16 +155,15 @@ def _climb_failure(t, y, args, **kwargs):
 
 def record_margins(t, y, args) -> dict:
     """What the safety margins (:mod:`amphijax.margins`) are read from at time ``t`` [s]: the
-    porpoising monitor's |θ − 2 lag₁ + lag₂| (``oscillation``) and the pitch [rad], the hull's
-    lowest keel point above the local surface (``clearance``, as the climb's touchdown judges it)
-    and the bow's deck edge above it (``bow_clearance``, NaN when the file gives no deck) [m]."""
+    porpoising monitor's |θ − 2 lag₁θ + lag₂θ| (``oscillation``) [rad], the hull's lowest keel
+    point above the local surface (``clearance``, as the climb's touchdown judges it) and the
+    bow's deck edge above it (``bow_clearance``, NaN when the file gives no deck) [m]."""
     s = unpack(y)
     b, ac = s.body, args.aircraft
     low = lowest_point_height(ac.hull, ac.mass.cg_x, ac.mass.cg_z, b.altitude, b.pitch, args.points,
                               water=sea_under_hull(t, b, args))
     bow = bow_deck_height(t, b, args) if ac.hull.bow_deck_z is not None else jnp.full_like(low, jnp.nan)
-    return {"oscillation": jnp.abs(pitch_oscillation(s.monitors, b.pitch)), "pitch": b.pitch, "clearance": low,
-            "bow_clearance": bow}
+    return {"oscillation": jnp.abs(pitch_oscillation(s.monitors, b.pitch)), "clearance": low, "bow_clearance": bow}
 
 
 def _event_tolerance(dtype):
@@ -273,7 +272,7 @@ def _records(ts, ys, liftoff_times, args, y_safe, with_forces: bool | str) -> di
     """The history records of the saved states ``ys`` at ``ts`` (+inf rows: not reached), one
     vectorised evaluation after the solve (:func:`amphijax.history.record`;
     :func:`amphijax.history.record_state` without forces; ``"accelerations"``:
-    :func:`amphijax.history.record_accelerations` alone).
+    :func:`amphijax.history.record_accelerations` alone; ``"margins"``: :func:`record_margins`).
 
     Evaluating the loads here rather than inside the solve (``SubSaveAt(fn=record)``) gives the
     same values from the same saved states, with one copy of the force model in the compiled
@@ -359,11 +358,16 @@ def simulate_with_history(aircraft, *, key=None, table=None, accuracy: Accuracy 
     what the safety margins are read from (:func:`record_margins`). ``margins``: porpoising, the
     bow's immersion and the climb's touchdown do not end the run (their thresholds are judged
     afterwards from the histories, :mod:`amphijax.margins`, so that how far a run came from each
-    is a continuous function of the design); the status then reports none of them.
+    is a continuous function of the design); the status then reports none of them. It needs
+    ``history_dt`` > 0 and ``history_forces="margins"``, and appends the water run's last state
+    (at ``water_end_time``) as the history's last row.
 
     Returns:
         (result, :class:`History` or None).
     """
+    if margins and (history_dt <= 0 or history_forces != "margins"):
+        raise ValueError("margins=True judges the thresholds from the histories: give history_dt > 0 and "
+                         "history_forces='margins' (amphijax.margins.takeoff_margins does)")
     ac = aircraft
     end = ac.run.end_time
     noise = sample_cue_noise(key, ac.pilot, end + CLIMB_TIME)
@@ -444,6 +448,10 @@ def simulate_with_history(aircraft, *, key=None, table=None, accuracy: Accuracy 
         h_t = jnp.concatenate([h1_t, jnp.where(lifted, h2_t, jnp.inf)])
         h_y = jnp.concatenate([h1_rec, h2_rec])
         h_lof = jnp.concatenate([jnp.full(h1_t.shape, args.liftoff_time), jnp.full(h2_t.shape, t0_2)])
+        if margins:  # the water run's last state as a last row: its thresholds are judged up to its end
+            h_t = jnp.concatenate([h_t, t_lof[None]])
+            h_y = jnp.concatenate([h_y, y_lof[None]])
+            h_lof = jnp.concatenate([h_lof, args.liftoff_time[None]])
         records = _records(h_t, h_y, h_lof, args, y0, history_forces)
         history = History(time=h_t, records=records)
     if n_hist and "forward_speed" in records:

@@ -69,5 +69,8 @@ def reached_liftoff(code):
     return (code == Status.LIFTED_OFF) | (code == Status.NO_SCREEN) | (code == Status.BOUNCED)
 
 
+#: Statuses that say nothing about the aircraft (the solver stopped): neither safe nor unsafe.
+UNRESOLVED = (Status.STEP_LIMIT, Status.NON_FINITE)
+
 #: Labels by integer value, for tables of many takeoffs.
 LABELS = tuple(s.label for s in Status)

@@ -112,6 +112,7 @@ CASES = [
     (MC + ["--unsafe-width", "0.2"], "--unsafe-width goes with --unsafe-gradient"),
     (MC + ["--unsafe-gradient", "--unsafe-width", "0"], "--unsafe-width"),
     (MC + ["--unsafe-gradient", "--unsafe-width", "nan"], "--unsafe-width"),
+    (MC + ["--unsafe-gradient", "--unsafe-width", "2"], "--unsafe-width"),
     (MC + ["--unsafe-gradient", "--gradient-samples", "0"], "--unsafe-gradient needs gradient samples"),
     (["montecarlo", "--samples", "2", "--hs-sweep", "0,0.5", "--unsafe-gradient"], "--unsafe-gradient does not go"),
     (["montecarlo", "--samples", "2", "--hs-sweep", "0,0.5", "--unsafe-width", "0.1"], "--unsafe-width does not go"),

@@ -9,7 +9,11 @@ import pytest
 
 from amphijax import Accuracy, Status, sea
 from amphijax.design import DesignView
-from amphijax.margins import PARTS, smoothed_unsafe, unsafe_gradient_summary, unsafe_gradients
+from types import SimpleNamespace
+
+from amphijax.margins import (MARGIN_LENGTH, NO_MARGIN, PARTS, margins_of, peak, smoothed_unsafe,
+                              unsafe_gradient_summary, unsafe_gradients)
+from amphijax.solve import History, simulate_with_history
 from amphijax.montecarlo import with_dvarv
 from amphijax.sea_limit import unsafe_fraction
 from amphijax.sweep import sample_keys, sweep
@@ -80,11 +84,75 @@ def test_unsafe_gradient_matches_central_differences(runs):
     assert summary["smoothed_probability"] == pytest.approx(np.mean(out[0.0]["smoothed"]))
 
 
+def test_peak_finds_the_extremum_between_the_rows():
+    """The parabola's vertex: exact for a parabola sampled off its top (and its value does not move
+    when the samples slide along it), the largest row itself at an edge, beside an invalid row or
+    on a flat top; invalid rows (+inf, NaN) are never chosen; −inf without a valid row."""
+    dt = 0.02
+    for shift in (0.0, 0.003, 0.0071):
+        t = np.arange(12) * dt + shift
+        x = 2.0 - 40.0 * (t - 0.1234) ** 2
+        assert float(peak(jnp.asarray(x), jnp.ones(12, bool))) == pytest.approx(2.0, rel=1e-13)
+    x = jnp.asarray([1.0, 2.0, 3.0, jnp.inf, 0.5])
+    valid = jnp.asarray([True, True, True, False, True])
+    assert float(peak(x, valid)) == 3.0  # its right neighbour is not a valid row
+    assert float(peak(jnp.asarray([3.0, 2.0, 1.0]), jnp.ones(3, bool))) == 3.0  # first row
+    assert float(peak(jnp.asarray([1.0, 1.0, 1.0]), jnp.ones(3, bool))) == 1.0  # flat
+    assert float(peak(jnp.asarray([jnp.nan, 1.0, 0.0]), jnp.asarray([False, True, True]))) == 1.0
+    assert float(peak(jnp.asarray([1.0, 2.0]), jnp.zeros(2, bool))) == -np.inf
+
+
+def _history(oscillation, clearance, bow, end):
+    """A made-up margins history: rows every 0.02 s, the water run ending at ``end`` [s]."""
+    t = np.arange(len(oscillation)) * 0.02
+    records = {"oscillation": jnp.asarray(oscillation), "clearance": jnp.asarray(clearance),
+               "bow_clearance": jnp.asarray(bow)}
+    return History(time=jnp.asarray(t), records=records), end
+
+
+@pytest.mark.parametrize("status, expect", [
+    (Status.LIFTED_OFF, "parts"), (Status.NO_LIFTOFF, "ended"), (Status.DIVERGED, "ended"),
+    (Status.NO_SCREEN, "ended"), (Status.STEP_LIMIT, "nan"), (Status.NON_FINITE, "nan")])
+def test_margins_of_reads_each_part_from_its_phase(status, expect):
+    """Porpoising and the bow from the water rows only, the bounce from the climb's only; the
+    largest part is the margin; a run that ended unsafe without a margin gets at least NO_MARGIN,
+    an unresolved one NaN."""
+    deg = float(np.radians(1.0))
+    osc = [0.2 * deg, 0.5 * deg, 0.4 * deg, 3.0 * deg, 3.0 * deg]  # the climb's rows never count
+    clearance = [-1.0, -1.0, -1.0, 0.2, -0.06]  # on the water the hull is in it: never a bounce
+    bow = [1.0, 0.5, 0.8, -5.0, -5.0]
+    h, end = _history(osc, clearance, bow, end=0.05)
+    result = SimpleNamespace(water_end_time=jnp.asarray(end), status=jnp.asarray(int(status)))
+    m = margins_of(result, h)
+    def vertex(a, b, c):  # of the parabola through three equally spaced rows
+        return b - (a - c) ** 2 / (8 * (a - 2 * b + c))
+
+    assert float(m["porpoising"]) == pytest.approx(vertex(0.2, 0.5, 0.4) - 1.0, rel=1e-12)
+    assert float(m["bow"]) == pytest.approx(vertex(-1.0, -0.5, -0.8) / MARGIN_LENGTH, rel=1e-12)
+    assert float(m["bounce"]) == pytest.approx(0.06 / MARGIN_LENGTH - 1.0, rel=1e-12)
+    largest = max(float(m[p]) for p in PARTS)
+    if expect == "parts":
+        assert float(m["unsafe"]) == largest
+    elif expect == "ended":
+        assert float(m["unsafe"]) == max(largest, NO_MARGIN)
+    else:
+        assert np.isnan(float(m["unsafe"]))
+
+
+def test_margins_need_their_histories(reference_aircraft):
+    """The margins' solve refuses to run without the histories its thresholds are judged on."""
+    with pytest.raises(ValueError, match="history_dt"):
+        simulate_with_history(reference_aircraft, margins=True)
+    with pytest.raises(ValueError, match="history_forces"):
+        simulate_with_history(reference_aircraft, margins=True, history_dt=0.02, history_forces=True)
+
+
 def test_smoothed_unsafe_is_the_logistic_and_refuses_a_bad_width():
     """σ(0) = 1/2 at the threshold, → 1 beyond and → 0 short of it; NaN (unresolved) stays NaN."""
     assert float(smoothed_unsafe(0.0)) == 0.5
     assert float(smoothed_unsafe(1.0, 0.1)) == pytest.approx(1.0 / (1.0 + math.exp(-10.0)))
     assert float(smoothed_unsafe(-1.0, 0.1)) == pytest.approx(1.0 - 1.0 / (1.0 + math.exp(-10.0)))
     assert np.isnan(float(smoothed_unsafe(jnp.nan)))
-    with pytest.raises(ValueError, match="width"):
-        smoothed_unsafe(0.0, 0.0)
+    for bad in (0.0, -1.0, float("nan"), float("inf")):
+        with pytest.raises(ValueError, match="width"):
+            smoothed_unsafe(0.0, bad)

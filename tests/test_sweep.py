@@ -239,6 +239,10 @@ def test_cli_montecarlo_json_and_files(tmp_path, capsys):
     assert s["gradient"]["status_fractions"]["lifted off"] == 1.0 and u["positive_margin_share"] == 0.0
     assert 0.0 < u["smoothed_probability"] < 0.5
     assert all(np.isfinite(v["gradient"]) and np.isfinite(v["standard_error"]) for v in u["parameters"].values())
+    assert u["margin_solve_status_fractions"]["lifted off"] == 1.0 and u["dropped_non_finite_gradient"] == 0
+    per_sample = np.loadtxt(out / "unsafe.csv", delimiter=",", skiprows=1)
+    assert per_sample.shape == (4, 9) and (per_sample[:, 2] < 0).all()  # sample, status, g, 3 parts, σ, 2 gradients
+    assert per_sample[:, 7].mean() == pytest.approx(u["parameters"]["mass.cg_x_m"]["gradient"], rel=1e-12)
     assert (out / "montecarlo.png").stat().st_size > 10_000
     saved = json.loads((out / "montecarlo.json").read_text())
     assert saved["indicators"] == s["indicators"]

@@ -33,7 +33,8 @@ _dvarv = checked("--dvarv", float, lambda x: math.isfinite(x) and 0.0 <= x <= 1.
 _rtol = checked("--rtol", float, lambda x: math.isfinite(x) and 1e-12 <= x <= 1e-2, "lie in [1e-12, 1e-2]")
 _seed = checked("--seed", int, lambda x: 0 <= x < 2**32, "lie in [0, 2**32)", what="a whole number")
 _probability = checked("--unsafe-probability", float, lambda x: 0.0 < x < 1.0, "lie in (0, 1)")
-_width = checked("--unsafe-width", float, lambda x: math.isfinite(x) and 0.0 < x <= 10.0, "lie in (0, 10]")
+_width = checked("--unsafe-width", float, lambda x: math.isfinite(x) and 0.0 < x <= 1.0,
+                 "lie in (0, 1] (at 1 the logistic already smooths across every sample: amphijax.margins)")
 
 
 def _heights(text):
@@ -70,7 +71,9 @@ def add_parser(subparsers):
                    help="comma-separated design parameters for the gradient (default: the sensitivity set)")
     m.add_argument("--unsafe-gradient", action="store_true",
                    help="also the CRN gradient of the smoothed probability of an unsafe takeoff (porpoising, the "
-                        "bow under, a bounce; amphijax.margins) over the gradient samples")
+                        "bow under, a bounce; amphijax.margins) over the gradient samples, at its own tolerances "
+                        "(amphijax.margins.MARGIN_ACCURACY; --rtol and --lanes do not apply to it); with --out, "
+                        "unsafe.csv holds each sample's margins and gradients")
     m.add_argument("--unsafe-width", type=_width, default=None,
                    help="width of the logistic smoothing of the safety margin (default 0.1: 0.1° of the porpoising "
                         "monitor or 5 mm of clearance)")
@@ -194,6 +197,8 @@ def cmd_montecarlo(args):
                        fmt=["%d", "%d"] + ["%.17g"] * len(INDICATORS) + ["%d"] + ["%.17g"] * len(peaks))  # round-trips
         with written(out / "montecarlo.json") as tmp:
             tmp.write_text(dumps(summary, indent=2))
+        if "unsafe" in res.extra:
+            _write_unsafe_csv(out / "unsafe.csv", res.extra["unsafe"])
     ok_fraction = summary["status_fractions"][Status.LIFTED_OFF.label]
     if args.json:
         print_json(summary)
@@ -228,8 +233,23 @@ def cmd_montecarlo(args):
         for n, p in u["parameters"].items():
             print(f"  {n:28s} {p['value']:10.4g} {p['gradient']:13.6g} {p['standard_error']:11.3g}  1/{p['unit']}")
     if args.out and lead:
-        print(f"wrote {Path(args.out) / 'montecarlo.png'}, samples.csv and montecarlo.json")
+        also = ", unsafe.csv" if "unsafe" in res.extra else ""
+        print(f"wrote {Path(args.out) / 'montecarlo.png'}, samples.csv{also} and montecarlo.json")
     return 0 if ok_fraction > 0 else 1
+
+
+def _write_unsafe_csv(path, u):
+    """``unsafe.csv``: per gradient sample its status (of the margins' solve), margin and parts,
+    smoothed indicator and gradient per design parameter (per file unit)."""
+    from ..margins import PARTS
+
+    cols = (["sample", "status", "margin"] + [f"margin_{p}" for p in PARTS] + ["smoothed"]
+            + [f"d_smoothed/d_{n}" for n in u["view"].names])
+    data = np.column_stack([np.arange(u["margin"].size), u["status"], u["margin"]]
+                           + [u[f"margin_{p}"] for p in PARTS] + [u["smoothed"], u["gradient"]])
+    with written(path) as tmp:
+        np.savetxt(tmp, data, delimiter=",", header=",".join(cols), comments="",
+                   fmt=["%d", "%d"] + ["%.17g"] * (data.shape[1] - 2))
 
 
 def _sea_state_sweep(ac, args):

@@ -256,7 +256,7 @@ plt.show()
 # A status is a step function of the design, so the unsafe share of N samples has no useful
 # derivative. `amphijax.margins` gives each run a margin g, how far it came from the thresholds
 # that make it unsafe (the porpoising monitor's 1°, the bow's deck edge under the surface, the hull
-# back 5 cm under it in the climb), positive beyond one, from the same takeoff solved with those
+# back 5 cm under it in the climb), positive once one is crossed, from the same takeoff solved with those
 # events not ending it. The mean of σ(g/w) (logistic, width w = 0.1) over fixed keys is a smoothed
 # probability of an unsafe takeoff; its gradient comes sample by sample (forward mode). Hs 0.5 m,
 # with respect to the CG. The command line: `amphijax montecarlo --samples N --hs 0.5
