@@ -69,11 +69,11 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from .design import DesignView, moves_hull_at_rest
+from .design import DesignView
 from .options import Accuracy
 from .solve import PORPOISING_AMPLITUDE, TOUCHDOWN_DEPTH, rest_wave_table, simulate_with_history
 from .status import LABELS, UNRESOLVED, Status
-from .sweep import PEAK_DT, map_blocks
+from .sweep import PEAK_DT, per_sample_design
 from .error_mode import scoped
 
 #: Clearance [m] per unit of margin (bow and bounce): the touchdown depth (module docstring).
@@ -172,9 +172,10 @@ class UnsafeElement(eqx.Module):
             s = smoothed_unsafe(m["unsafe"], self.width)
             return s, (s, m, r.status)
 
-        # forward mode (one tangent per parameter): as fast as reverse mode for the few parameters of
-        # a design study (docs of amphijax.options.Differentiation) and compiled in about a third of
-        # the time (measured on the reference in a sea: 96 s against about 250 s)
+        # forward mode (one tangent per parameter): about as fast as reverse mode for the few
+        # parameters of a design study (amphijax.options.Differentiation) and compiled sooner
+        # (measured on the reference in a sea, the first call for 3 samples and 1 parameter: 208 s
+        # against reverse mode's 297 s, with other work beside it); the two agree to 1e-3
         g, (s, m, status) = jax.jacfwd(smoothed, has_aux=True)(v)
         return {"smoothed": s, "gradient": g, "status": status, "margin": m["unsafe"]} | {
             f"margin_{p}": m[p] for p in PARTS}
@@ -194,18 +195,13 @@ def unsafe_gradients(aircraft, keys, design, *, width: float = DEFAULT_WIDTH, ac
     tangent per parameter, carried by every lane), hence the narrow default ``lanes``.
     """
     smoothed_unsafe(0.0, width)  # checks the width before any tracing
-    view = design if isinstance(design, DesignView) else DesignView(list(design))
-    v0 = np.asarray(view.values(aircraft))
-    impl = str(jax.random.key_impl(keys))
-    per_table = moves_hull_at_rest(view.names)
-    table = None if per_table else eqx.filter_jit(rest_wave_table)(aircraft)
-    m = int(keys.shape[0])
-    key_host = np.asarray(jax.random.key_data(keys))
-    v_host = np.broadcast_to(v0, (m, v0.shape[0])).copy()
-    element = UnsafeElement(view=view, accuracy=accuracy, width=float(width), impl=impl, table_per_element=per_table)
-    arrays, info = map_blocks(element, shared=(aircraft, table), per_element=(key_host, v_host), n=m, lanes=lanes,
-                              chunk_size=chunk_size, devices=devices, placement=placement, progress=progress,
-                              desc="unsafe gradient")
+
+    def make(view, impl, per_table):
+        return UnsafeElement(view=view, accuracy=accuracy, width=float(width), impl=impl, table_per_element=per_table)
+
+    arrays, view, v0, info = per_sample_design(make, aircraft, keys, design, lanes=lanes, chunk_size=chunk_size,
+                                               devices=devices, placement=placement, progress=progress,
+                                               desc="unsafe gradient")
     out = {k: np.asarray(v) for k, v in arrays.items()}
     out["status"] = out["status"].astype(np.int64)
     info.update(rtol=accuracy.rtol, atol=accuracy.atol)

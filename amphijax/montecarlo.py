@@ -31,14 +31,14 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from .design import DesignView, moves_hull_at_rest
+from .design import DesignView
 from .margins import DEFAULT_WIDTH, unsafe_gradient_summary, unsafe_gradients
 from .options import Accuracy
 from .sensitivity import DEFAULT_DESIGN
 from .solve import rest_wave_table, simulate
 from .status import LABELS, Status
 from .sweep import INDICATORS as SWEEP_INDICATORS
-from .sweep import (DEFAULT_CHUNK, PEAKS, SEA_SWEEP_ACCURACY, SWEEP_ACCURACY, map_blocks, sample_keys,
+from .sweep import (DEFAULT_CHUNK, PEAKS, SEA_SWEEP_ACCURACY, SWEEP_ACCURACY, per_sample_design, sample_keys,
                     sweep)
 from .error_mode import scoped
 
@@ -154,23 +154,12 @@ def distance_gradients(aircraft, keys, design, *, values=None, accuracy=GRADIENT
     aircraft's design values [k], info). Reverse mode through the solve
     (RecursiveCheckpointAdjoint): the memory per lane is large, hence the narrow default ``lanes``.
     """
-    view = design if isinstance(design, DesignView) else DesignView(list(design))
-    v0 = np.asarray(view.values(aircraft))
-    impl = str(jax.random.key_impl(keys))
-    per_table = moves_hull_at_rest(view.names)
-    table = None if per_table else eqx.filter_jit(rest_wave_table)(aircraft)
-    m = int(keys.shape[0])
-    key_host = np.asarray(jax.random.key_data(keys))
-    if values is None:
-        v_host = np.broadcast_to(v0, (m, v0.shape[0])).copy()
-    else:
-        v_host = np.asarray(values, dtype=v0.dtype)
-        if v_host.shape != (m, v0.shape[0]):
-            raise ValueError(f"values must have shape [{m}, {v0.shape[0]}] (samples, design), got {v_host.shape}")
-    element = GradientElement(view=view, accuracy=accuracy, impl=impl, table_per_element=per_table)
-    arrays, info = map_blocks(element, shared=(aircraft, table), per_element=(key_host, v_host), n=m, lanes=lanes,
-                              chunk_size=chunk_size, devices=devices, placement=placement, progress=progress,
-                              desc="gradient")
+    def make(view, impl, per_table):
+        return GradientElement(view=view, accuracy=accuracy, impl=impl, table_per_element=per_table)
+
+    arrays, view, v0, info = per_sample_design(make, aircraft, keys, design, values=values, lanes=lanes,
+                                               chunk_size=chunk_size, devices=devices, placement=placement,
+                                               progress=progress, desc="gradient")
     return arrays["distance"], arrays["status"].astype(np.int64), arrays["gradient"], view, v0, info
 
 

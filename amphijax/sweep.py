@@ -349,6 +349,36 @@ def map_blocks(element, *, shared, per_element, n, lanes=None, chunk_size=DEFAUL
 
 
 @scoped
+def per_sample_design(make_element, aircraft, keys, design, *, values=None, lanes=4, chunk_size=256, devices=None,
+                      placement="devices", progress=None, desc="gradient"):
+    """One element per sample key, each at a design vector (for the per-sample gradients of
+    :mod:`amphijax.montecarlo` and :mod:`amphijax.margins`): ``make_element(view, key impl,
+    table_per_element)`` builds the element, called as (aircraft, table, key data, design vector).
+
+    ``design``: names or a DesignView; ``values``: an [M, k] array of design values per sample
+    (file units), None for the aircraft's own. The rest wave table is shared unless the design
+    moves the hull at rest. Returns (arrays, view, the aircraft's design values [k], info) of
+    :func:`map_blocks`.
+    """
+    view = design if isinstance(design, DesignView) else DesignView(list(design))
+    v0 = np.asarray(view.values(aircraft))
+    per_table = moves_hull_at_rest(view.names)
+    table = None if per_table else eqx.filter_jit(rest_wave_table)(aircraft)
+    m = int(keys.shape[0])
+    key_host = np.asarray(jax.random.key_data(keys))
+    if values is None:
+        v_host = np.broadcast_to(v0, (m, v0.shape[0])).copy()
+    else:
+        v_host = np.asarray(values, dtype=v0.dtype)
+        if v_host.shape != (m, v0.shape[0]):
+            raise ValueError(f"values must have shape [{m}, {v0.shape[0]}] (samples, design), got {v_host.shape}")
+    element = make_element(view, str(jax.random.key_impl(keys)), per_table)
+    arrays, info = map_blocks(element, shared=(aircraft, table), per_element=(key_host, v_host), n=m, lanes=lanes,
+                              chunk_size=chunk_size, devices=devices, placement=placement, progress=progress,
+                              desc=desc)
+    return arrays, view, v0, info
+
+
 def sweep(
     aircraft,
     *,
