@@ -72,7 +72,7 @@ import numpy as np
 from .design import DesignView
 from .options import Accuracy
 from .solve import PORPOISING_AMPLITUDE, TOUCHDOWN_DEPTH, rest_wave_table, simulate_with_history
-from .status import LABELS, UNRESOLVED, Status
+from .status import UNRESOLVED, Status, status_fractions
 from .sweep import PEAK_DT, per_sample_design
 from .error_mode import scoped
 
@@ -228,7 +228,7 @@ def unsafe_gradient_summary(g: dict, width: float) -> dict:
         "rtol": g["info"].get("rtol"), "atol": g["info"].get("atol"),
         "smoothed_probability": float(np.mean(g["smoothed"][ok])) if n else float("nan"),
         "positive_margin_share": float(np.mean(g["margin"][ok] > 0)) if n else float("nan"),
-        "margin_solve_status_fractions": {label: float(np.mean(st == i)) for i, label in enumerate(LABELS)},
+        "margin_solve_status_fractions": status_fractions(st),
         "seconds": g["info"]["seconds"],
         "parameters": {name: {"value": float(g["values"][j]), "unit": g["view"].units[j], "gradient": float(mean[j]),
                               "standard_error": float(se[j])} for j, name in enumerate(g["view"].names)},

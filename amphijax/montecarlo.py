@@ -36,7 +36,7 @@ from .margins import DEFAULT_WIDTH, unsafe_gradient_summary, unsafe_gradients
 from .options import Accuracy
 from .sensitivity import DEFAULT_DESIGN
 from .solve import rest_wave_table, simulate
-from .status import LABELS, Status
+from .status import Status, status_fractions
 from .sweep import INDICATORS as SWEEP_INDICATORS
 from .sweep import (DEFAULT_CHUNK, PEAKS, SEA_SWEEP_ACCURACY, SWEEP_ACCURACY, per_sample_design, sample_keys,
                     sweep)
@@ -238,7 +238,7 @@ def run_montecarlo(aircraft, samples: int, dvarv: float, *, seed: int = 0, desig
             "seconds": info["seconds"],
             "parameters": {n: {"value": float(v0[j]), "unit": view.units[j], "gradient": float(mean_g[j]),
                                "standard_error": float(se[j])} for j, n in enumerate(view.names)},
-            "status_fractions": {label: float(np.mean(st == i)) for i, label in enumerate(LABELS)},
+            "status_fractions": status_fractions(st),
         }
         out.gradients, out.gradient_status = g, st
         if unsafe_gradient:

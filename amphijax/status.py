@@ -74,3 +74,14 @@ UNRESOLVED = (Status.STEP_LIMIT, Status.NON_FINITE)
 
 #: Labels by integer value, for tables of many takeoffs.
 LABELS = tuple(s.label for s in Status)
+
+
+def status_fractions(status) -> dict[str, float]:
+    """The share of an array of status values in each status, by label (every status listed,
+    zeros included; all zeros for an empty array)."""
+    import numpy as np
+
+    st = np.asarray(status).astype(np.int64).ravel()
+    counts = np.bincount(st, minlength=len(LABELS))
+    n = max(st.size, 1)
+    return {LABELS[i]: float(counts[i]) / n for i in range(len(LABELS))}

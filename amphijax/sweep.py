@@ -54,7 +54,7 @@ import numpy as np
 from .design import DesignView, moves_hull_at_rest
 from .options import Accuracy
 from .solve import rest_wave_table, simulate, simulate_with_history
-from .status import LABELS, Status
+from .status import Status, status_fractions
 from .error_mode import scoped
 
 #: Accuracy for large sweeps: with cue noise, constant Tsit5 steps at the 20 Hz
@@ -144,9 +144,7 @@ class SweepResult:
 
     def fractions(self) -> dict[str, float]:
         """Fraction of the batch in each status (every status listed, zeros included)."""
-        n = max(len(self), 1)
-        counts = np.bincount(self.status.astype(np.int64), minlength=len(LABELS))
-        return {LABELS[i]: float(counts[i]) / n for i in range(len(LABELS))}
+        return status_fractions(self.status)
 
     def arrays(self) -> dict[str, np.ndarray]:
         """name -> array of every per-element result."""

@@ -219,23 +219,26 @@ def cmd_montecarlo(args):
                   f"P95 {st['p95']:.3g} g, max {st['max']:.3g} g (every run, n {st['n']})")
     g = summary.get("gradient")
     if g:
-        print(f"\nd(mean liftoff distance)/d(design), common random numbers, {g['used']} of {g['samples']} samples "
-              f"(rtol {g['rtol']:g}): mean {g['mean_liftoff_distance_m']:.5g} m")
-        print(f"  {'parameter':28s} {'value':>10s} {'gradient':>13s} {'std error':>11s}  unit")
-        for n, p in g["parameters"].items():
-            print(f"  {n:28s} {p['value']:10.4g} {p['gradient']:13.6g} {p['standard_error']:11.3g}  m/{p['unit']}")
+        _print_gradient(f"d(mean liftoff distance)/d(design), common random numbers, {g['used']} of {g['samples']} "
+                        f"samples (rtol {g['rtol']:g}): mean {g['mean_liftoff_distance_m']:.5g} m", g, "m")
     u = summary.get("unsafe_gradient")
     if u:
-        print(f"\nd(smoothed P(unsafe))/d(design), common random numbers, {u['used']} of {u['samples']} samples "
-              f"(logistic width {u['width']:g}): smoothed P {u['smoothed_probability']:.3g}, positive margins "
-              f"{u['positive_margin_share']:.1%}")
-        print(f"  {'parameter':28s} {'value':>10s} {'gradient':>13s} {'std error':>11s}  unit")
-        for n, p in u["parameters"].items():
-            print(f"  {n:28s} {p['value']:10.4g} {p['gradient']:13.6g} {p['standard_error']:11.3g}  1/{p['unit']}")
+        _print_gradient(f"d(smoothed P(unsafe))/d(design), common random numbers, {u['used']} of {u['samples']} "
+                        f"samples (logistic width {u['width']:g}): smoothed P {u['smoothed_probability']:.3g}, "
+                        f"positive margins {u['positive_margin_share']:.1%}", u, "1")
     if args.out and lead:
         also = ", unsafe.csv" if "unsafe" in res.extra else ""
         print(f"wrote {Path(args.out) / 'montecarlo.png'}, samples.csv{also} and montecarlo.json")
     return 0 if ok_fraction > 0 else 1
+
+
+def _print_gradient(title, g, quantity_unit):
+    """A gradient's table: each parameter's value, mean gradient and standard error, per unit."""
+    print("\n" + title)
+    print(f"  {'parameter':28s} {'value':>10s} {'gradient':>13s} {'std error':>11s}  unit")
+    for n, p in g["parameters"].items():
+        print(f"  {n:28s} {p['value']:10.4g} {p['gradient']:13.6g} {p['standard_error']:11.3g}  "
+              f"{quantity_unit}/{p['unit']}")
 
 
 def _write_unsafe_csv(path, u):
